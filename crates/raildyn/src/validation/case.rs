@@ -1,0 +1,309 @@
+//! The case-file schema: what a paper case records, parsed and checked at load.
+
+use super::ValidationError;
+use raildyn_scaling::Direction;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One paper's cases, from one `fixtures/cases/*.toml` file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseFile {
+    /// The paper group: the name `--only` selects (`dlr-scaling`).
+    pub group: String,
+    /// The crate that computes the cases (`scaling`): also an `--only` name.
+    #[serde(rename = "crate")]
+    pub crate_name: String,
+    /// The paper's file in `shared/papers/`.
+    pub paper: String,
+    /// A one-line title printed above the group.
+    pub title: String,
+    /// The cases, in print order.
+    #[serde(default, rename = "case")]
+    pub cases: Vec<Case>,
+    /// Where the file was read from (not in the file).
+    #[serde(skip)]
+    pub path: PathBuf,
+}
+
+/// One published number and how raildyn computes it.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// Identifier, unique in its file.
+    pub id: String,
+    /// Where the paper gives it: section, table, row or equation.
+    pub source: String,
+    /// What it is, with its unit.
+    pub quantity: String,
+    /// The paper's value, in the unit `quantity` names.
+    pub paper: f64,
+    /// How close the computed value must be, and why.
+    pub tolerance: Tolerance,
+    /// The inputs (SI) and the computation that gives the value.
+    pub input: CaseInput,
+    /// Present only when the paper's value cannot be matched: why, and the independent check.
+    #[serde(default)]
+    pub differs: Option<Differs>,
+}
+
+/// A tolerance: relative or absolute, with its reason.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerance {
+    /// Relative tolerance |c − p|/|p| [-].
+    #[serde(default)]
+    pub relative: Option<f64>,
+    /// Absolute tolerance |c − p| in the quantity's unit.
+    #[serde(default)]
+    pub absolute: Option<f64>,
+    /// Why this tolerance (the paper's rounding, a method's accuracy, …).
+    pub reason: String,
+}
+
+/// Whether a tolerance is relative or absolute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ToleranceKind {
+    /// Relative to the reference value.
+    Relative,
+    /// In the quantity's unit.
+    Absolute,
+}
+
+impl ToleranceKind {
+    /// `"rel"` or `"abs"`, as printed in the table.
+    #[must_use]
+    pub const fn label(self) -> &'static str {
+        match self {
+            ToleranceKind::Relative => "rel",
+            ToleranceKind::Absolute => "abs",
+        }
+    }
+}
+
+impl Tolerance {
+    /// The tolerance's kind. Checked at load: exactly one of `relative`, `absolute` is set.
+    #[must_use]
+    pub fn kind(&self) -> ToleranceKind {
+        if self.relative.is_some() {
+            ToleranceKind::Relative
+        } else {
+            ToleranceKind::Absolute
+        }
+    }
+
+    /// The tolerance's value.
+    #[must_use]
+    pub fn value(&self) -> f64 {
+        self.relative.or(self.absolute).unwrap_or(f64::NAN)
+    }
+
+    /// The signed error of `computed` against `reference`, measured as this tolerance is.
+    #[must_use]
+    pub fn error(&self, computed: f64, reference: f64) -> f64 {
+        match self.kind() {
+            ToleranceKind::Relative => (computed - reference) / reference.abs(),
+            ToleranceKind::Absolute => computed - reference,
+        }
+    }
+
+    fn check(&self, reference: f64) -> Result<(), String> {
+        let value = match (self.relative, self.absolute) {
+            (Some(v), None) | (None, Some(v)) => v,
+            _ => return Err("tolerance needs exactly one of `relative`, `absolute`".into()),
+        };
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(format!("tolerance must be finite and ≥ 0, got {value}"));
+        }
+        if self.kind() == ToleranceKind::Relative && reference.abs() == 0.0 {
+            return Err("a relative tolerance needs a non-zero reference value".into());
+        }
+        if self.reason.trim().is_empty() {
+            return Err("tolerance needs a reason".into());
+        }
+        Ok(())
+    }
+}
+
+/// Why a paper value cannot be matched, and the independent value the computation must meet.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Differs {
+    /// The evidence: misprint, inconsistency with the paper's own data, …
+    pub reason: String,
+    /// The independent value (closed form, second method), in the case's unit.
+    pub check: f64,
+    /// How `check` was obtained.
+    pub method: String,
+    /// Tolerance of the computed value against `check`.
+    pub tolerance: Tolerance,
+}
+
+/// The similarity factors of a case: the DLR strategy from `length_factor` and
+/// `density_factor`, or a user-defined one from `length_factor`, `time_factor`, `mass_factor`;
+/// optionally `modulus_factor`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FactorsSpec {
+    /// Length factor φ_l [-].
+    pub length_factor: f64,
+    /// Density factor φ_ρ [-] (DLR strategy).
+    #[serde(default)]
+    pub density_factor: Option<f64>,
+    /// Time factor φ_t [-] (user-defined strategy).
+    #[serde(default)]
+    pub time_factor: Option<f64>,
+    /// Mass factor φ_m [-] (user-defined strategy).
+    #[serde(default)]
+    pub mass_factor: Option<f64>,
+    /// Young's-modulus factor φ_E [-] (default 1).
+    #[serde(default)]
+    pub modulus_factor: Option<f64>,
+}
+
+/// What a case computes. Other crates add variants as their issues add cases.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+#[non_exhaustive]
+pub enum CaseInput {
+    /// A similarity factor φ_q of a quantity (`factor` is a quantity key, or `density`).
+    ScalingFactor {
+        /// The strategy and its factors.
+        factors: FactorsSpec,
+        /// The quantity key (`"velocity"`, `"contact_ellipse"`, …) or `"density"`.
+        factor: String,
+    },
+    /// A parameter value scaled between full size and model.
+    ScaledParameter {
+        /// The strategy and its factors.
+        factors: FactorsSpec,
+        /// The quantity key of the parameter.
+        quantity: String,
+        /// The value in the quantity's SI unit.
+        value: f64,
+        /// `"to-model"` or `"to-full"`.
+        direction: Direction,
+    },
+    /// A measure of the similarity defect (`contact_ellipse_ratio`, `creep_coefficient_ratio`,
+    /// `froude_factor`, `perfect_density_factor`).
+    SimilarityDefect {
+        /// The strategy and its factors.
+        factors: FactorsSpec,
+        /// Which measure.
+        measure: String,
+    },
+}
+
+impl CaseFile {
+    /// Read and check one case file.
+    ///
+    /// # Errors
+    /// [`ValidationError::Io`], [`ValidationError::Toml`] or [`ValidationError::InvalidCase`].
+    pub fn load(path: &Path) -> Result<Self, ValidationError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ValidationError::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parse and check the text of a case file; `path` is used in errors.
+    ///
+    /// # Errors
+    /// [`ValidationError::Toml`] or [`ValidationError::InvalidCase`].
+    pub fn parse(text: &str, path: &Path) -> Result<Self, ValidationError> {
+        let mut file: CaseFile = toml::from_str(text).map_err(|source| ValidationError::Toml {
+            path: path.to_owned(),
+            source,
+        })?;
+        file.path = path.to_owned();
+        let invalid = |case: &str, reason: String| ValidationError::InvalidCase {
+            path: path.to_owned(),
+            case: case.to_owned(),
+            reason,
+        };
+        for (i, case) in file.cases.iter().enumerate() {
+            if file.cases[..i].iter().any(|c| c.id == case.id) {
+                return Err(invalid(&case.id, "duplicate case id".into()));
+            }
+            if !case.paper.is_finite() {
+                return Err(invalid(
+                    &case.id,
+                    format!("paper value {} is not finite", case.paper),
+                ));
+            }
+            case.tolerance
+                .check(case.paper)
+                .map_err(|r| invalid(&case.id, r))?;
+            if let Some(d) = &case.differs {
+                if d.reason.trim().is_empty() || d.method.trim().is_empty() {
+                    return Err(invalid(
+                        &case.id,
+                        "differs needs a reason and a method".into(),
+                    ));
+                }
+                d.tolerance
+                    .check(d.check)
+                    .map_err(|r| invalid(&case.id, format!("differs: {r}")))?;
+            }
+        }
+        Ok(file)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = "group = \"g\"\ncrate = \"c\"\npaper = \"p\"\ntitle = \"t\"\n";
+    const INPUT: &str = "input = { kind = \"scaling-factor\", factors = { length_factor = 5.0, \
+                         density_factor = 0.5 }, factor = \"mass\" }\n";
+
+    fn parse(case: &str) -> Result<CaseFile, ValidationError> {
+        CaseFile::parse(&format!("{HEAD}{case}"), Path::new("x.toml"))
+    }
+
+    #[test]
+    fn tolerance_needs_exactly_one_kind_and_a_reason() {
+        let both = format!(
+            "[[case]]\nid = \"a\"\nsource = \"s\"\nquantity = \"q\"\npaper = 1.0\n\
+             tolerance = {{ relative = 1e-3, absolute = 1.0, reason = \"r\" }}\n{INPUT}"
+        );
+        assert!(matches!(
+            parse(&both),
+            Err(ValidationError::InvalidCase { .. })
+        ));
+        let no_reason = format!(
+            "[[case]]\nid = \"a\"\nsource = \"s\"\nquantity = \"q\"\npaper = 1.0\n\
+             tolerance = {{ relative = 1e-3, reason = \"\" }}\n{INPUT}"
+        );
+        assert!(matches!(
+            parse(&no_reason),
+            Err(ValidationError::InvalidCase { .. })
+        ));
+        let zero_ref = format!(
+            "[[case]]\nid = \"a\"\nsource = \"s\"\nquantity = \"q\"\npaper = 0.0\n\
+             tolerance = {{ relative = 1e-3, reason = \"r\" }}\n{INPUT}"
+        );
+        assert!(matches!(
+            parse(&zero_ref),
+            Err(ValidationError::InvalidCase { .. })
+        ));
+    }
+
+    #[test]
+    fn duplicate_ids_and_unknown_keys_are_rejected() {
+        let one = format!(
+            "[[case]]\nid = \"a\"\nsource = \"s\"\nquantity = \"q\"\npaper = 1.0\n\
+             tolerance = {{ relative = 1e-3, reason = \"r\" }}\n{INPUT}"
+        );
+        assert!(parse(&one).is_ok());
+        assert!(matches!(
+            parse(&format!("{one}{one}")),
+            Err(ValidationError::InvalidCase { reason, .. }) if reason == "duplicate case id"
+        ));
+        let typo = one.replace("source", "sorce");
+        assert!(matches!(parse(&typo), Err(ValidationError::Toml { .. })));
+    }
+}

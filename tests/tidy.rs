@@ -1,0 +1,237 @@
+//! The workspace's conventions, checked so that `cargo test` alone guards them.
+//!
+//! - The dependency direction: `contact`, `scaling`, `doe-rsm`, `criteria` are leaves;
+//!   `vehicle` may use `contact`; the facade `raildyn` uses all; `xtask` and `tests` only the
+//!   facade.
+//! - Every member inherits the workspace lints (`[lints] workspace = true`) and takes every
+//!   dependency from `[workspace.dependencies]` (one version of each, in the root manifest).
+//! - Every Rust source file opens with a `//!` header.
+//! - Every file under `fixtures/` is named in a README there, which gives its source.
+
+use raildyn_tests::workspace_root;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Our packages and the raildyn packages each may depend on.
+const ALLOWED: &[(&str, &[&str])] = &[
+    ("raildyn-contact", &[]),
+    ("raildyn-scaling", &[]),
+    ("raildyn-doe-rsm", &[]),
+    ("raildyn-criteria", &[]),
+    ("raildyn-vehicle", &["raildyn-contact"]),
+    (
+        "raildyn",
+        &[
+            "raildyn-contact",
+            "raildyn-vehicle",
+            "raildyn-scaling",
+            "raildyn-doe-rsm",
+            "raildyn-criteria",
+        ],
+    ),
+    ("xtask", &["raildyn"]),
+    ("raildyn-tests", &["raildyn"]),
+];
+
+/// Folder → package name, for the fixed shape of the workspace.
+const MEMBERS: &[(&str, &str)] = &[
+    ("crates/contact", "raildyn-contact"),
+    ("crates/vehicle", "raildyn-vehicle"),
+    ("crates/scaling", "raildyn-scaling"),
+    ("crates/doe-rsm", "raildyn-doe-rsm"),
+    ("crates/criteria", "raildyn-criteria"),
+    ("crates/raildyn", "raildyn"),
+    ("xtask", "xtask"),
+    ("tests", "raildyn-tests"),
+];
+
+fn manifest(dir: &Path) -> toml::Table {
+    let path = dir.join("Cargo.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.parse::<toml::Table>()
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn members() -> Vec<(PathBuf, toml::Table)> {
+    let root = workspace_root();
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(root.join("crates"))
+        .expect("crates/ is readable")
+        .map(|e| e.expect("crates/ entry is readable").path())
+        .filter(|p| p.is_dir())
+        .collect();
+    dirs.sort();
+    dirs.push(root.join("xtask"));
+    dirs.push(root.join("tests"));
+    dirs.into_iter()
+        .map(|d| (d.clone(), manifest(&d)))
+        .collect()
+}
+
+fn package_name(m: &toml::Table) -> String {
+    m["package"]["name"]
+        .as_str()
+        .expect("package.name is a string")
+        .to_owned()
+}
+
+fn dependency_tables(m: &toml::Table) -> Vec<(&'static str, &toml::Table)> {
+    ["dependencies", "dev-dependencies", "build-dependencies"]
+        .into_iter()
+        .filter_map(|k| m.get(k).and_then(toml::Value::as_table).map(|t| (k, t)))
+        .collect()
+}
+
+#[test]
+fn workspace_has_exactly_the_agreed_members() {
+    let root = workspace_root();
+    let found: BTreeMap<String, String> = members()
+        .iter()
+        .map(|(d, m)| {
+            let rel = d
+                .strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .replace('\\', "/");
+            (rel, package_name(m))
+        })
+        .collect();
+    let expected: BTreeMap<String, String> = MEMBERS
+        .iter()
+        .map(|(d, p)| ((*d).to_owned(), (*p).to_owned()))
+        .collect();
+    assert_eq!(found, expected);
+}
+
+#[test]
+fn dependency_edges_are_the_allowed_ones() {
+    let mut violations = Vec::new();
+    for (dir, m) in members() {
+        let name = package_name(&m);
+        let allowed = ALLOWED
+            .iter()
+            .find(|(p, _)| *p == name)
+            .map_or(&[][..], |(_, a)| *a);
+        for (section, deps) in dependency_tables(&m) {
+            for dep in deps.keys() {
+                let ours = dep == "raildyn" || dep.starts_with("raildyn-");
+                if ours && !allowed.contains(&dep.as_str()) {
+                    violations.push(format!("{} ({}): {section} {dep}", name, dir.display()));
+                }
+            }
+        }
+    }
+    assert!(
+        violations.is_empty(),
+        "forbidden edges:\n{}",
+        violations.join("\n")
+    );
+}
+
+#[test]
+fn members_inherit_lints_and_workspace_dependencies() {
+    let mut problems = Vec::new();
+    for (dir, m) in members() {
+        let lints_inherited = m
+            .get("lints")
+            .and_then(|l| l.get("workspace"))
+            .and_then(toml::Value::as_bool)
+            == Some(true);
+        if !lints_inherited {
+            problems.push(format!(
+                "{}: missing [lints] workspace = true",
+                dir.display()
+            ));
+        }
+        for (section, deps) in dependency_tables(&m) {
+            for (dep, spec) in deps {
+                let inherited = spec
+                    .get("workspace")
+                    .and_then(toml::Value::as_bool)
+                    .unwrap_or(false);
+                if !inherited {
+                    problems.push(format!(
+                        "{}: {section} {dep} must be `{dep}.workspace = true`",
+                        dir.display()
+                    ));
+                }
+            }
+        }
+    }
+    let root = manifest(&workspace_root());
+    let profile_opt = root
+        .get("profile")
+        .and_then(|p| p.get("test"))
+        .and_then(|t| t.get("opt-level"));
+    if profile_opt.is_none() {
+        problems.push("root: numerics must be tested optimised ([profile.test] opt-level)".into());
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).expect("source folder is readable") {
+        let path = entry.expect("source entry is readable").path();
+        if path.is_dir() {
+            if path.file_name().is_some_and(|n| n == "target") {
+                continue;
+            }
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+#[test]
+fn every_source_file_has_a_module_header() {
+    let root = workspace_root();
+    let mut files = Vec::new();
+    for dir in ["crates", "xtask", "tests"] {
+        rust_files(&root.join(dir), &mut files);
+    }
+    assert!(files.len() > 10, "found only {} source files", files.len());
+    let missing: Vec<String> = files
+        .iter()
+        .filter(|f| {
+            let text = std::fs::read_to_string(f).unwrap();
+            !text.trim_start().starts_with("//!")
+        })
+        .map(|f| f.strip_prefix(&root).unwrap().display().to_string())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "files without a `//!` header:\n{}",
+        missing.join("\n")
+    );
+}
+
+#[test]
+fn every_fixture_is_named_in_a_readme() {
+    let root = workspace_root().join("fixtures");
+    let mut unnamed = Vec::new();
+    let mut stack = vec![root.clone()];
+    while let Some(dir) = stack.pop() {
+        let readme = std::fs::read_to_string(dir.join("README.md")).unwrap_or_default();
+        let parent_readme = std::fs::read_to_string(root.join("README.md")).unwrap_or_default();
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            let name = path.file_name().unwrap().to_string_lossy().to_string();
+            if path.is_dir() {
+                stack.push(path);
+                continue;
+            }
+            if name == "README.md" {
+                continue;
+            }
+            let rel = path.strip_prefix(&root).unwrap().display().to_string();
+            if !readme.contains(&name) && !parent_readme.contains(&rel) {
+                unnamed.push(rel);
+            }
+        }
+    }
+    assert!(
+        unnamed.is_empty(),
+        "fixtures not named in a README:\n{}",
+        unnamed.join("\n")
+    );
+}

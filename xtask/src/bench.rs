@@ -1,0 +1,154 @@
+//! `cargo xtask bench`: times the kernels the issues name, in a release build.
+//!
+//! Method: each kernel runs once to warm up, then the number of calls per sample is chosen so a
+//! sample lasts at least [`MIN_SAMPLE`]; [`SAMPLES`] samples are timed and the median time per
+//! call is reported. A debug xtask re-runs itself with `--release` first, so numbers are always
+//! from optimised code.
+
+use super::Options;
+use anyhow::{Context, Result, bail};
+use raildyn::scaling::{Direction, Parameter, ParameterSet, Quantity, SimilarityFactors};
+use serde::Serialize;
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Timed samples per kernel.
+const SAMPLES: usize = 21;
+/// Shortest sample: long enough that the clock's resolution is < 0.1 % of it.
+const MIN_SAMPLE: Duration = Duration::from_millis(20);
+
+/// One kernel: a stable name `crate/what` and a closure doing one call.
+struct Kernel {
+    name: &'static str,
+    run: Box<dyn FnMut()>,
+}
+
+/// One row of the report and of its JSON: `{"kernel", "median_s", "runs"}`.
+#[derive(Serialize)]
+struct Timing {
+    kernel: &'static str,
+    /// Median wall time of one call [s].
+    median_s: f64,
+    /// Number of timed samples the median is taken over.
+    runs: usize,
+}
+
+fn kernels() -> Result<Vec<Kernel>> {
+    let dlr = SimilarityFactors::dlr(5.0, 0.5)?;
+    // A 1000-parameter set cycling through every quantity, values spread over decades.
+    let parameters = (0..1000)
+        .map(|i| {
+            let q = Quantity::ALL[i % Quantity::ALL.len()];
+            Parameter::new(format!("p{i}"), q, 1.0 + f64::from(i as u32) * 37.5)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let set = ParameterSet::new(parameters)?;
+    Ok(vec![
+        Kernel {
+            name: "scaling/factors",
+            run: Box::new(move || {
+                let f = SimilarityFactors::dlr(black_box(5.0), black_box(0.5));
+                if let Ok(f) = f {
+                    black_box((f.table(), f.similarity()));
+                }
+            }),
+        },
+        Kernel {
+            name: "scaling/params-1000",
+            run: Box::new(move || {
+                black_box(set.scale(black_box(&dlr), Direction::ToModel));
+            }),
+        },
+    ])
+}
+
+fn time(kernel: &mut Kernel) -> Timing {
+    (kernel.run)();
+    let mut calls: u32 = 1;
+    loop {
+        let start = Instant::now();
+        for _ in 0..calls {
+            (kernel.run)();
+        }
+        if start.elapsed() >= MIN_SAMPLE || calls >= 1 << 30 {
+            break;
+        }
+        calls *= 2;
+    }
+    let mut per_call: Vec<f64> = (0..SAMPLES)
+        .map(|_| {
+            let start = Instant::now();
+            for _ in 0..calls {
+                (kernel.run)();
+            }
+            start.elapsed().as_secs_f64() / f64::from(calls)
+        })
+        .collect();
+    per_call.sort_by(f64::total_cmp);
+    Timing {
+        kernel: kernel.name,
+        median_s: per_call[SAMPLES / 2],
+        runs: SAMPLES,
+    }
+}
+
+/// Run the benchmarks; `raw` are the arguments after `bench`, passed on to a release re-run.
+pub(super) fn run(options: &Options, raw: &[String]) -> Result<bool> {
+    if cfg!(debug_assertions) {
+        let status = std::process::Command::new(env!("CARGO"))
+            .args([
+                "run",
+                "--quiet",
+                "--release",
+                "--package",
+                "xtask",
+                "--",
+                "bench",
+            ])
+            .args(raw)
+            .current_dir(super::workspace_root())
+            .status()
+            .context("cannot start the release build of xtask")?;
+        return Ok(status.success());
+    }
+    let mut all = kernels()?;
+    let selected: Vec<&mut Kernel> = all
+        .iter_mut()
+        .filter(|k| {
+            options
+                .only
+                .as_deref()
+                .is_none_or(|p| k.name.starts_with(p))
+        })
+        .collect();
+    if selected.is_empty() {
+        bail!("--only {:?} matches no kernel", options.only);
+    }
+    println!("{:<28}  {:>14}  {:>5}", "kernel", "median", "runs");
+    let mut timings = Vec::new();
+    for kernel in selected {
+        let t = time(kernel);
+        println!("{:<28}  {:>14}  {:>5}", t.kernel, human(t.median_s), t.runs);
+        timings.push(t);
+    }
+    if let Some(path) = &options.json {
+        std::fs::write(path, serde_json::to_string_pretty(&timings)? + "\n")
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("timings written to {}", path.display());
+    }
+    Ok(true)
+}
+
+/// A duration in s, ms, µs or ns with four significant digits.
+fn human(seconds: f64) -> String {
+    let (value, unit) = if seconds >= 1.0 {
+        (seconds, "s")
+    } else if seconds >= 1e-3 {
+        (seconds * 1e3, "ms")
+    } else if seconds >= 1e-6 {
+        (seconds * 1e6, "µs")
+    } else {
+        (seconds * 1e9, "ns")
+    };
+    format!("{value:.4} {unit}")
+}
