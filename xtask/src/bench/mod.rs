@@ -7,10 +7,10 @@
 
 use super::Options;
 use anyhow::{Context, Result, bail};
-use raildyn::scaling::{Direction, Parameter, ParameterSet, Quantity, SimilarityFactors};
 use serde::Serialize;
-use std::hint::black_box;
 use std::time::{Duration, Instant};
+
+mod scaling;
 
 /// Timed samples per kernel.
 const SAMPLES: usize = 21;
@@ -18,9 +18,11 @@ const SAMPLES: usize = 21;
 const MIN_SAMPLE: Duration = Duration::from_millis(20);
 
 /// One kernel: a stable name `crate/what` and a closure doing one call.
-struct Kernel {
-    name: &'static str,
-    run: Box<dyn FnMut()>,
+pub(super) struct Kernel {
+    /// The stable name, `crate/what`.
+    pub(super) name: &'static str,
+    /// One call of the kernel; its result must go through `black_box`.
+    pub(super) run: Box<dyn FnMut()>,
 }
 
 /// One row of the report and of its JSON: `{"kernel", "median_s", "runs"}`.
@@ -33,33 +35,11 @@ struct Timing {
     runs: usize,
 }
 
+/// Every kernel, crate by crate. Names are stable identifiers `crate/what`.
 fn kernels() -> Result<Vec<Kernel>> {
-    let dlr = SimilarityFactors::dlr(5.0, 0.5)?;
-    // A 1000-parameter set cycling through every quantity, values spread over decades.
-    let parameters = (0..1000)
-        .map(|i| {
-            let q = Quantity::ALL[i % Quantity::ALL.len()];
-            Parameter::new(format!("p{i}"), q, 1.0 + f64::from(i as u32) * 37.5)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let set = ParameterSet::new(parameters)?;
-    Ok(vec![
-        Kernel {
-            name: "scaling/factors",
-            run: Box::new(move || {
-                let f = SimilarityFactors::dlr(black_box(5.0), black_box(0.5));
-                if let Ok(f) = f {
-                    black_box((f.table(), f.similarity()));
-                }
-            }),
-        },
-        Kernel {
-            name: "scaling/params-1000",
-            run: Box::new(move || {
-                black_box(set.scale(black_box(&dlr), Direction::ToModel));
-            }),
-        },
-    ])
+    let mut all = Vec::new();
+    all.extend(scaling::kernels()?);
+    Ok(all)
 }
 
 fn time(kernel: &mut Kernel) -> Timing {
