@@ -1,5 +1,6 @@
-//! Wheel–rail contact for raildyn: elastic constants of the contacting bodies and Nadal's limit today;
-//! Hertz, Kalker linear creep, profiles, contact geometry and equivalent conicity as issue #3 fills it.
+//! Wheel–rail contact for raildyn: elastic constants, Hertz normal contact, Kalker's linear creep
+//! coefficients, wheel and rail profiles, the rigid wheelset–track contact-point search, equivalent
+//! conicity (EN 15302) and Nadal's flange-climb limit.
 //!
 //! # Model
 //! Wheel, rail and roller are homogeneous, isotropic, linearly elastic half-spaces (the Hertz and
@@ -49,15 +50,15 @@
 //! ```
 //!
 //! ## Modules
-//! | Module | Owns | Status |
-//! | --- | --- | --- |
-//! | `material` | [`ElasticMaterial`] (E, ν validated), shear modulus, [`combined`] constants G, ν, K, E* of two bodies | now |
-//! | `nadal` | [`nadal_limit`]: (Y/Q)lim from flange angle and friction | now; the flange angle taken from a wheel profile (S1002: 70°) comes with `profile` |
-//! | `hertz` | Hertz normal contact from load and curvatures (or wheel, rail and roller radii): semi-axes a, b, maximum pressure, approach, by complete elliptic integrals | issue #3 |
-//! | `kalker` | Kalker's linear creep coefficients C₁₁, C₂₂, C₂₃, C₃₃ over a/b ∈ [0.1, 10] and ν ∈ [0, 0.5), and f₁₁ = G·a·b·C₁₁, f₂₂, f₂₃, f₃₃ from a Hertz patch | issue #3 |
-//! | `profile` | tabulated wheel and rail profiles (EN 15302 `.dat` files), the analytic S1002 wheel, 60E1/54E1/60E2 rail heads, rail inclination, rig rollers | issue #3 |
-//! | `geometry` | wheelset–track geometry: rigid contact-point search over the lateral displacement, Δr(y), contact angles, roll angle, flange (two-point) contact | issue #3 |
-//! | `conicity` | equivalent conicity λe(ŷ) by the EN 15302 reference method, linear regression and harmonic linearisation | issue #3 |
+//! | Module | Owns |
+//! | --- | --- |
+//! | `material` | [`ElasticMaterial`] (E, ν validated), shear modulus, [`combined`] constants G, ν, K, E* of two bodies |
+//! | [`nadal`] | [`nadal_limit`]: (Y/Q)lim from flange angle and friction; the flange angle of a profile is [`profile::WheelProfile::flange_angle`] (S1002: 70°) |
+//! | [`hertz`] | Hertz normal contact from load and curvature sums (or wheel, rail and roller radii): semi-axes a, b, maximum pressure, approach, by complete elliptic integrals |
+//! | [`kalker`] | Kalker's C₁₁, C₂₂, C₂₃, C₃₃ over a/b ∈ [0.1, 10] and ν ∈ [0, 0.5) (CONTACT's interpolation), and f₁₁ = G·a·b·C₁₁, f₂₂, f₂₃, f₃₃ of a Hertz patch |
+//! | [`profile`] | tabulated profiles (EN 15302 `.dat` files, mm), the analytic S1002 wheel, 60E1/54E1/60E2 rail heads, rail inclination, placement by flange back and gauge point |
+//! | [`geometry`] | wheelset–track geometry: rigid contact-point search over the lateral displacement with the roll solved, Δr(y), contact angles and positions, flange and two-point contact |
+//! | [`conicity`] | Δr(y) tables (from a sweep or a CSV) and equivalent conicity λe(ŷ) by the EN 15302 reference method, linear regression and harmonic linearisation |
 //!
 //! The crate is a leaf: it depends on no other raildyn crate.
 //!
@@ -77,9 +78,14 @@
 //!   roller rig*, §3.1 (Kalker's linear table, describing-function conicity).
 //! - EN 15302, *Railway applications — Method for determining the equivalent conicity*.
 
+pub mod conicity;
 mod error;
+pub mod geometry;
+pub mod hertz;
+pub mod kalker;
 pub mod material;
 pub mod nadal;
+pub mod profile;
 
 pub use error::{ContactError, Result};
 pub use material::{CombinedMaterial, ElasticMaterial, combined};

@@ -6,7 +6,7 @@ use thiserror::Error;
 ///
 /// Each variant names the parameter, carries the offending value and states the allowed range.
 /// Inputs are checked once, where they enter; nothing is clamped.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum CriteriaError {
     /// The curve radius R was below 250 m or NaN, outside the domain of (Y/Q)lim = 0.8.
@@ -19,6 +19,156 @@ pub enum CriteriaError {
     #[error("{name} must be finite and > 0, got {value}")]
     NonPositive {
         /// Name, symbol and unit of the quantity, e.g. `"static wheelset load P0 [N]"`.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+
+    /// A Butterworth order N outside 1 ≤ N ≤ 16.
+    #[error("filter order N must be an integer in 1..=16, got {0}")]
+    InvalidFilterOrder(usize),
+
+    /// A cut-off frequency at or above the Nyquist frequency fs/2.
+    #[error("cut-off frequency fc must be < fs/2 = {half} Hz (sample rate fs = {sample_rate} Hz), got {cutoff} Hz", half = sample_rate / 2.0)]
+    CutoffAboveNyquist {
+        /// The cut-off fc [Hz].
+        cutoff: f64,
+        /// The sample rate fs [Hz].
+        sample_rate: f64,
+    },
+
+    /// A NaN or infinite sample in an input channel.
+    #[error("channel {channel}: sample at row {row} is not finite ({value})")]
+    NonFiniteSample {
+        /// The channel, e.g. `"Y_1L"`.
+        channel: String,
+        /// The row, counted from 0 (the first data row).
+        row: usize,
+        /// The rejected value.
+        value: f64,
+    },
+
+    /// Signals that must have the same length do not.
+    #[error("{what}: expected {expected} samples, got {got}")]
+    LengthMismatch {
+        /// What was compared.
+        what: &'static str,
+        /// The length of the first signal or the sampling axis.
+        expected: usize,
+        /// The length found.
+        got: usize,
+    },
+
+    /// A signal too short for zero-phase filtering's padding.
+    #[error(
+        "signal has {samples} samples, zero-phase filtering needs more than its padding: at least {needed}"
+    )]
+    SignalTooShort {
+        /// Samples in the signal.
+        samples: usize,
+        /// Samples needed.
+        needed: usize,
+    },
+
+    /// Time or distance that does not strictly increase.
+    #[error("{axis} must increase strictly: row {row} has {value} after {previous}")]
+    NotIncreasing {
+        /// `"time [s]"` or `"distance [m]"`.
+        axis: &'static str,
+        /// The row, counted from 0.
+        row: usize,
+        /// The value at `row`.
+        value: f64,
+        /// The value before it.
+        previous: f64,
+    },
+
+    /// Samples that should be uniformly spaced are not (an IIR filter needs a uniform rate).
+    #[error(
+        "{axis} must be uniformly spaced for filtering: step at row {row} is {step}, expected {expected} (relative tolerance 1e-6)"
+    )]
+    NonUniformSpacing {
+        /// `"time [s]"` or `"distance [m]"`.
+        axis: &'static str,
+        /// The row, counted from 0.
+        row: usize,
+        /// The step found.
+        step: f64,
+        /// The mean step.
+        expected: f64,
+    },
+
+    /// A wheel name that is not a wheelset number and a side, like `1L` or `4R`.
+    #[error(
+        "wheel name must be a wheelset number 1..=99 and a side L or R (e.g. 1L, 4R), got '{0}'"
+    )]
+    InvalidWheel(String),
+
+    /// A wheel given twice.
+    #[error("wheel {0} is given twice")]
+    DuplicateWheel(String),
+
+    /// A wheel with a Y channel and no Q channel, or the reverse.
+    #[error("wheel {wheel}: channel {missing} is missing (each wheel needs both Y and Q)")]
+    MissingChannel {
+        /// The wheel, e.g. `"1L"`.
+        wheel: String,
+        /// The missing channel, e.g. `"Q_1L"`.
+        missing: String,
+    },
+
+    /// A wheelset with only one of its two wheels (ΣY needs both).
+    #[error("wheelset {0} has only one wheel: ΣY needs both L and R")]
+    IncompleteWheelset(u8),
+
+    /// No wheel channels at all.
+    #[error("no wheel channels (expected Y_1L, Q_1L, …)")]
+    NoWheels,
+
+    /// Window length, step and resampling grid that do not fit each other.
+    #[error("{name} = {value} m must be a whole multiple of the resampling grid {grid} m")]
+    NotGridMultiple {
+        /// `"window length"` or `"window step"`.
+        name: &'static str,
+        /// The rejected length [m].
+        value: f64,
+        /// The grid spacing [m].
+        grid: f64,
+    },
+
+    /// A section that is empty or not inside the run.
+    #[error(
+        "section {from} m to {to} m must satisfy from < to and lie inside the windows' centres {first} m to {last} m"
+    )]
+    SectionOutsideData {
+        /// Section start [m].
+        from: f64,
+        /// Section end [m].
+        to: f64,
+        /// First window centre [m].
+        first: f64,
+        /// Last window centre [m].
+        last: f64,
+    },
+
+    /// A probability outside [0, 1].
+    #[error("probability p must be in [0, 1], got {0}")]
+    ProbabilityOutOfRange(f64),
+
+    /// A statistic of an empty sample.
+    #[error("{0}: no values to take statistics of")]
+    EmptySample(&'static str),
+
+    /// A quantile method name that is not one of the supported Hyndman–Fan types.
+    #[error(
+        "quantile method must be one of inverted-cdf (1), hazen (5), weibull (6), linear (7), median-unbiased (8), got '{0}'"
+    )]
+    UnknownQuantileMethod(String),
+
+    /// A user-supplied limit that is not finite.
+    #[error("{name} must be finite, got {value}")]
+    NonFinite {
+        /// Name of the quantity.
         name: &'static str,
         /// The rejected value.
         value: f64,

@@ -1,6 +1,6 @@
-//! EN 14363 running-safety assessment of wheel–rail forces for raildyn: the Y/Q and ΣY limits
-//! today; input channels, filtering, sliding windows, section statistics and pass/fail assessment as
-//! issue #5 fills it.
+//! EN 14363 running-safety assessment of wheel–rail forces for raildyn: input channels, the
+//! Butterworth low-pass (equal to SciPy's `butter` + `sosfiltfilt`), Y/Q, ΔQ/Q0 and ΣY, distance
+//! windows, section statistics with selectable quantile estimators, and the limits.
 //!
 //! # Model
 //! The crate is pure functions of signals and parameters: it post-processes the lateral Y and
@@ -8,13 +8,26 @@
 //! (flange climb), ΔQ/Q0 (wheel unloading) and ΣY (track shifting), and compares them with limits.
 //! Each limit carries its source so that a report can name it.
 //!
-//! Today: the two limits EN 14363 fixes. (Y/Q)lim = 0.8 applies in curves of radius R ≥ 250 m;
-//! tighter curves have a different limit in the standard, not implemented and therefore an error.
-//! (ΣY)lim is Prud'homme's limit on the wheelset's lateral force with the vehicle-kind factor α.
-//! ΔQ/Q0 has no running limit in EN 14363 (freight derailment paper, §3.2).
+//! The chain is the freight derailment paper's §3.3 (EN 14363): low-pass Y and Q at 20 Hz
+//! (4th-order Butterworth, zero phase by default), form Y/Q and ΔQ/Q0 sample by sample, resample
+//! on a 0.05 m distance grid, take 2 m sliding means every 0.5 m, and take the 99.85 % percentile
+//! over the section (the curve). Every setting is configurable where the standard is silent
+//! (quantile estimator, grid, causal filtering) and named in the output.
+//!
+//! Sign convention (see [`input`]): Y is the force on the rail along the track's lateral axis,
+//! positive to the left; a wheel's Y/Q uses its field-side component (the right wheel's Y
+//! negated); ΣY = Y_L + Y_R stays in the track axis. Static wheel loads Q0 are the user's, never
+//! guessed. A wheel whose filtered Q ≤ 0 has lifted: Y/Q is undefined there (the windows are left
+//! out and counted), ΔQ/Q0 = 1, and each run of such samples is a lift event.
+//!
+//! (Y/Q)lim = 0.8 applies in curves of radius R ≥ 250 m; tighter curves have a different limit in
+//! the standard, not implemented and therefore an error; a user limit (e.g. Nadal's from
+//! `raildyn-contact`, composed in the facade) can replace it. (ΣY)lim is Prud'homme's limit with
+//! the vehicle-kind factor α. ΔQ/Q0 has no running limit in EN 14363 (freight paper §3.2); a user
+//! limit is optional.
 //!
 //! All quantities are SI `f64`: forces in N (the standard's kN formula is converted once, below),
-//! radii in m; ratios are marked `[-]`.
+//! distances in m, frequencies in Hz; ratios are marked `[-]`.
 //!
 //! # Equations
 //! ```text
@@ -50,15 +63,14 @@
 //! ```
 //!
 //! ## Modules
-//! | Module | Owns | Status |
-//! | --- | --- | --- |
-//! | `limits` | [`y_over_q_limit`], [`sum_y_limit`], [`VehicleKind`] (α), [`Limit`] (value and source) | now; a user-supplied Y/Q limit (e.g. Nadal's from `raildyn-contact`, composed in the facade) and an optional ΔQ/Q0 limit with issue #5 |
-//! | `input` | per-wheel Y and Q channels (wheels 1L … 4R) sampled in time or distance, static wheel loads Q0, the sign convention (Y positive to the left; a wheel's Y/Q uses its field-side component) | issue #5 |
-//! | `filter` | Butterworth low-pass (order 4, 20 Hz by default) as second-order sections by the bilinear transform with pre-warping; zero-phase forward–backward (scipy `sosfiltfilt` padding) or causal | issue #5 |
-//! | `quantities` | Y/Q per wheel sample by sample, ΔQ/Q0 = (Q0 − Q)/Q0 (eq. (3)), ΣY per wheelset, wheel-lift events | issue #5 |
-//! | `window` | resampling onto a fine distance grid and the 2 m sliding mean every 0.5 m | issue #5 |
-//! | `stats` | section statistics: 99.85 % and 0.15 % percentiles (Hyndman–Fan types 1, 5, 6, 7, 8), median, maximum | issue #5 |
-//! | `assess` | value, limit, margin and pass/fail per wheel and wheelset | issue #5 |
+//! | Module | Owns |
+//! | --- | --- |
+//! | [`limits`] | [`y_over_q_limit`], [`sum_y_limit`], [`VehicleKind`] (α), [`Limit`] (value and source, or user-supplied) |
+//! | [`input`] | [`WheelId`] (1L … 4R), [`Sampling`] (time at a speed, time with distance or a speed channel, or distance), [`WheelChannels`], [`Run`] (checked), the sign convention |
+//! | [`filter`] | [`Butterworth`]: scipy `butter(N, fc, fs=fs, output="sos")` by the bilinear transform with pre-warping; [`FilterMode`]: zero phase (scipy `sosfiltfilt`, odd padding, steady-state initial conditions) or causal; several channels in interleaved lanes |
+//! | [`window`] | [`Resampler`] (linear interpolation onto a grid anchored at whole multiples of h), [`WindowSettings`], [`sliding_means`] (trapezoidal means, compensated running sum over blocks) |
+//! | [`stats`] | [`quantile`] by selection, [`QuantileMethod`] (Hyndman–Fan types 1, 5, 6, 7, 8; NumPy's arithmetic), [`SectionStatistics`] (p99.85, p0.15, median, max, min) |
+//! | [`assess`] | [`Settings`] (the paper's processing by default), [`process`] (the windowed series), [`assess`] (value, limit, margin, pass/fail per wheel and wheelset), [`Workspace`] for many runs |
 //!
 //! The crate is a leaf: it depends on no other raildyn crate.
 //!
@@ -72,9 +84,25 @@
 //!   matériel roulant", *Revue Générale des Chemins de Fer*: the ΣY limit.
 //! - Freight derailment study (`freight-derailment-rsm`), *Derailment study of railway cargo
 //!   vehicles using a Response Surface Methodology*, §3 (3.1–3.3), eq. (2)–(3), §5.
+//! - SciPy `scipy.signal.butter`, `sosfilt`, `sosfilt_zi`, `sosfiltfilt`; F. Gustafsson (1996),
+//!   initial states of forward–backward filtering.
+//! - R. J. Hyndman, Y. Fan (1996), "Sample quantiles in statistical packages".
 
+pub mod assess;
 mod error;
+pub mod filter;
+pub mod input;
 pub mod limits;
+pub mod stats;
+pub mod window;
 
+pub use assess::{
+    Assessed, Assessment, Processed, Settings, WheelAssessment, WheelSeries, WheelsetAssessment,
+    WheelsetSeries, Workspace, assess, assess_with, process, process_with,
+};
 pub use error::{CriteriaError, Result};
+pub use filter::{Butterworth, FilterMode};
+pub use input::{Run, Sampling, Side, WheelChannels, WheelId};
 pub use limits::{Limit, VehicleKind, sum_y_limit, y_over_q_limit};
+pub use stats::{QuantileMethod, SectionStatistics, quantile};
+pub use window::{Resampler, WindowSettings, Windowed, sliding_means};

@@ -36,6 +36,11 @@ impl Limit {
     pub fn source(&self) -> &'static str {
         self.source
     }
+
+    /// A value with its source, unchecked: callers check finiteness ([`Limit::user`]).
+    pub(crate) fn with_source(value: f64, source: &'static str) -> Self {
+        Self { value, source }
+    }
 }
 
 /// The kind of vehicle, which sets the factor α of the ΣY limit.

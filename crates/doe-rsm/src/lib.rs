@@ -1,6 +1,7 @@
-//! Design of experiments and response surfaces for raildyn: coded ↔ natural factor units today;
-//! designs, regression with significance tests, stepwise selection and optimisation of fitted
-//! surfaces as issue #6 fills it.
+//! Design of experiments and response surfaces for raildyn: designs in coded units and their
+//! natural values, least-squares response surfaces with their significance tests, stepwise
+//! selection, and the optimum of a fitted surface in the design region (freight derailment paper
+//! §4–5, Tables 3–9).
 //!
 //! # Model
 //! A study varies k continuous factors t₁ … t_k (in their SI units) and possibly categorical ones.
@@ -10,8 +11,10 @@
 //! derailment study uses a rotatable central composite design with k = 3 and α = 1.682, the natural
 //! range of each factor mapped to ±α (Table 3).
 //!
-//! Assumptions of the coding: continuous factors, linear in their natural unit, the range centred on
-//! the design centre.
+//! Assumptions: continuous factors, linear in their natural unit, the range centred on the design
+//! centre; responses with independent errors of constant variance (the t- and F-tests); a
+//! categorical factor handled by replicating the design per level and fitting each level apart,
+//! as the paper does.
 //!
 //! # Equations
 //! ```text
@@ -19,6 +22,9 @@
 //! s  = (t_max − t0)/x_max                slope, freight paper eq. (6)
 //! t  = t0 + x·s                          coded → natural, eq. (5)
 //! x  = (t − t0)/s                        natural → coded
+//! n  = 2^k + 2k + n0                     CCD runs, eq. (4)
+//! y(x) = β0 + Σβj·xj + Σβjj·xj² + Σβij·xi·xj            eq. (8)
+//! X = QR,  β = R⁻¹Qᵀy                    eq. (10) without forming (XᵀX)⁻¹
 //! ```
 //!
 //! # Example
@@ -44,14 +50,15 @@
 //! ```
 //!
 //! ## Modules
-//! | Module | Owns | Status |
-//! | --- | --- | --- |
-//! | `coding` | [`FactorCoding`]: coded ↔ natural units of one factor, eq. (5)–(6), Table 3 | now |
-//! | `design` | 2^k full factorial in standard (Yates) order; central composite designs (rotatable, orthogonal, face-centred, spherical or given α; circumscribed or inscribed; centre points); Box–Behnken; seeded Latin hypercube; categorical replication (Table 4); seeded run-order randomisation | issue #6 |
-//! | `model` | term specifications (linear, interactions, pure and full quadratic, eq. (8)–(9), or a list) and the model matrix X (eq. (11)) | issue #6 |
-//! | `regression` | least squares by QR/SVD (never by inverting XᵀX); coefficient table, ANOVA, lack of fit, R², adjusted and predicted R², PRESS, VIF, confidence and prediction intervals | issue #6 |
-//! | `stepwise` | stepwise regression (p-to-enter 0.05, p-to-remove 0.10) and backward elimination, with the path of steps | issue #6 |
-//! | `optimize` | optimum of a fitted surface on the box [−α, α]^k or the sphere ‖x‖ ≤ α: interior point (log barrier, Newton), exact quadratic methods, canonical analysis | issue #6 |
+//! | Module | Owns |
+//! | --- | --- |
+//! | `coding` | [`FactorCoding`]: coded ↔ natural units of one factor, eq. (5)–(6), Table 3 |
+//! | `design` | [`Design`]: 2^k full factorial in standard (Yates) order; central composite designs ([`Alpha`]: rotatable, orthogonal, face-centred, spherical or given; [`Placement`]: circumscribed or inscribed; centre points last, eq. 7); Box–Behnken (k = 3…7); seeded Latin hypercube; categorical replication (Table 4); seeded run order |
+//! | `model` | [`Term`], [`ModelSpec`], [`Model`]: linear, interaction, pure and full quadratic (eq. 8–9) or a list of terms; the model matrix X (eq. 11) |
+//! | `regression` | [`Regression`]: least squares by Householder QR (faer), never by inverting XᵀX; coefficient table (estimate, se, t, p, VIF), ANOVA with lack of fit, R², adjusted and predicted R², PRESS, confidence and prediction intervals; aliased terms named |
+//! | `stepwise` | [`stepwise`] (p-to-enter 0.05, p-to-remove 0.10, optional hierarchy) and [`backward`] elimination, with the path of steps |
+//! | `optimize` | [`QuadraticSurface`]: exact optimum on the box (KKT face enumeration) and the sphere (trust-region subproblem), log-barrier interior point with Newton steps, canonical analysis |
+//! | `data` | [`DataTable`]: runs read from CSV, columns by name |
 //!
 //! The crate is a leaf: it depends on no other raildyn crate.
 //!
@@ -64,7 +71,20 @@
 //! - R.H. Myers, D.C. Montgomery & C.M. Anderson-Cook, *Response Surface Methodology*, Wiley.
 
 pub mod coding;
+pub mod data;
+pub mod design;
 mod error;
+pub mod model;
+pub mod optimize;
+pub mod regression;
+mod rng;
+pub mod stepwise;
 
 pub use coding::FactorCoding;
+pub use data::DataTable;
+pub use design::{Alpha, Design, Placement, Run, RunKind};
 pub use error::{DoeRsmError, Result};
+pub use model::{Model, ModelSpec, Term};
+pub use optimize::{Canonical, Optimum, QuadraticSurface, Region, Sense, StationaryKind};
+pub use regression::{Anova, Coefficient, LackOfFit, Prediction, Regression, Source, TestedSource};
+pub use stepwise::{Action, Selection, Step, StepwiseOptions, Termination, backward, stepwise};

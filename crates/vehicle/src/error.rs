@@ -6,7 +6,7 @@ use thiserror::Error;
 ///
 /// Each variant names the parameter, carries the offending value and states the allowed range.
 /// Inputs are checked once, at construction; nothing is clamped.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum VehicleError {
     /// A parameter that must be strictly positive (a radius, spacing, conicity, and later masses,
@@ -31,6 +31,87 @@ pub enum VehicleError {
         name: &'static str,
         /// The value it overflowed to.
         value: f64,
+    },
+
+    /// A parameter of a vehicle description was out of its physical range.
+    #[error("{key} must be {requirement}, got {value}")]
+    InvalidParameter {
+        /// The parameter's key as written in the vehicle file, e.g. `"primary.yaw_stiffness"`.
+        key: String,
+        /// What the value must be, e.g. `"finite and > 0"`.
+        requirement: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+
+    /// A vehicle file named a key this crate does not know.
+    #[error("unknown key '{key}' in the vehicle file (known in [{section}]: {known})")]
+    UnknownKey {
+        /// The key as written, `section.key`.
+        key: String,
+        /// The section it was found in (empty for the top level).
+        section: String,
+        /// The accepted keys of that section, comma-separated.
+        known: String,
+    },
+
+    /// A required key was missing from a vehicle file.
+    #[error("missing key '{0}' in the vehicle file")]
+    MissingKey(String),
+
+    /// A key had a value of the wrong type (text where a number is needed, …).
+    #[error("key '{key}' must be {expected}, got {found}")]
+    WrongType {
+        /// The key, `section.key`.
+        key: String,
+        /// What was expected.
+        expected: &'static str,
+        /// What was found, as written.
+        found: String,
+    },
+
+    /// `configuration` or `body_constraint` had a value this crate does not know.
+    #[error("{key} = '{value}' is not one of: {known}")]
+    UnknownChoice {
+        /// `configuration` or `body_constraint`.
+        key: &'static str,
+        /// The value as written.
+        value: String,
+        /// The accepted values.
+        known: &'static str,
+    },
+
+    /// A vehicle file was not valid TOML.
+    #[error("vehicle file: {0}")]
+    Toml(String),
+
+    /// An override `section.key=value` was malformed.
+    #[error("override '{0}' must be section.key=value with a number value")]
+    InvalidOverride(String),
+
+    /// A speed range was empty, reversed, or had V ≤ 0.
+    #[error(
+        "speed range {from}:{to}:{step} m/s must have 0 < from <= to and step > 0 (all finite)"
+    )]
+    InvalidSpeedRange {
+        /// First speed [m/s].
+        from: f64,
+        /// Last speed [m/s].
+        to: f64,
+        /// Step [m/s].
+        step: f64,
+    },
+
+    /// A model description was inconsistent (an element or wheelset names a coordinate that does
+    /// not exist, two coordinates share a name, …).
+    #[error("model: {0}")]
+    InvalidModel(String),
+
+    /// The eigensolver did not converge at a speed.
+    #[error("eigensolver did not converge at V = {speed} m/s")]
+    EigenFailure {
+        /// The speed [m/s].
+        speed: f64,
     },
 }
 

@@ -1,18 +1,22 @@
-//! Lateral railway vehicle dynamics for raildyn: Klingel's kinematic hunting of a conical wheelset
-//! today; Wickens' linear lateral model, eigenvalue stability, critical speed and the
-//! describing-function bifurcation as issue #4 fills it.
+//! Lateral railway vehicle dynamics for raildyn: Wickens' linear lateral model of a bogie
+//! vehicle, eigenvalue stability, root locus and critical speed — for any vehicle described as
+//! data — and Klingel's kinematic wheelset as the closed form it is checked against.
 //!
 //! # Model
-//! Today: a rigid wheelset with conical wheels of equivalent conicity λ rolling without slip on
-//! straight track (Klingel's kinematic oscillation). No inertia, no creep forces, no suspension: the
-//! motion is purely geometric, with a wavelength fixed by r0, l and λ and a frequency proportional to
-//! speed. It is the closed form against which the full model's free wheelset is checked.
+//! Rigid bodies (wheelsets, bogie frames, car body) joined by massless springs and dampers; linear
+//! creep (Kalker) with spin creep, gravitational stiffness and gyroscopic terms neglected, as in
+//! Iwnicki & Wickens §3. The equation of motion is
+//! [A s² + (B/V + D) s + C + E] q = Q (eq. 2), with E = aᵀ·k·a and D = aᵀ·d·a from the
+//! compatibility matrix a whose rows are the elements' strains (eq. 6–8). [`model`] assembles it
+//! from coordinates, elements and wheelsets given as data; [`vehicle`] builds the paper's bogie
+//! vehicle with it (full vehicle, roller rig with the body clamped or pinned, bogie, wheelset);
+//! [`file`] reads the TOML vehicle file. Stability comes from the eigenvalues of the first-order
+//! state matrix ([`modal`], [`hqr`]), tracked over speed ([`locus`]), and the critical speed from a
+//! scan refined by regula falsi, cross-checked by Newton on the stability boundary ([`critical`]).
 //!
-//! To come (issue #4, Iwnicki & Wickens §3 and Appendix 2): rigid bodies (wheelsets, bogie frames,
-//! car body) joined by massless springs and dampers; linear creep (Kalker) with spin creep,
-//! gravitational stiffness and gyroscopic terms neglected; the equation of motion
-//! [A s² + (B/V + D) s + C + E] q = Q (eq. 2) with E = aᵀ·k·a from the compatibility matrix a
-//! (eq. 6–8).
+//! Klingel's kinematic wheelset ([`kinematic`]): a rigid wheelset with conical wheels of
+//! equivalent conicity λ rolling without slip — no inertia, no creep, no suspension — whose
+//! wavelength is fixed by r0, l and λ; the free wheelset of the full model tends to it at low speed.
 //!
 //! All quantities are SI `f64`: m, m/s, Hz, rad/s; dimensionless ratios are marked `[-]`.
 //!
@@ -49,16 +53,37 @@
 //! }
 //! ```
 //!
+//! The paper's roller rig, from its vehicle file: critical speed and hunting mode.
+//! ```rust
+//! use raildyn_vehicle::{SearchOptions, critical_speed, file};
+//!
+//! fn main() -> Result<(), Box<dyn std::error::Error>> {
+//!     let text = std::fs::read_to_string(concat!(
+//!         env!("CARGO_MANIFEST_DIR"),
+//!         "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
+//!     ))?;
+//!     let rig = file::parse(&text, &[])?.model()?.assemble();
+//!     let result = critical_speed(&rig, &SearchOptions::default())?;
+//!     let speed = result.speed.ok_or("stable in 0.1–100 m/s")?;
+//!     assert!((speed - 38.0963).abs() < 1e-3); // not the paper's 8.3 m/s: see fixtures/cases
+//!     let omega = result.omega().ok_or("no mode")?;
+//!     assert!((omega / speed - 0.4336).abs() < 1e-3); // near the rigid-bogie wavenumber
+//!     Ok(())
+//! }
+//! ```
+//!
 //! ## Modules
 //! | Module | Owns | Status |
 //! | --- | --- | --- |
 //! | `kinematic` | [`ConicalWheelset`]: Klingel's kinematic wavelength, wavenumber and frequency | now |
-//! | `model` | bodies, coordinates, elastic elements and wheelsets as data; assembly of A, B, C, D, E (eq. 2, 6–8); the configurations full vehicle, roller rig (clamped or pinned body), bogie, wheelset | issue #4 |
-//! | `file` | the TOML vehicle file (SI keys, `fixtures/vehicles/`), validated into a model | issue #4 |
-//! | `modal` | eigenvalues and eigenvectors of the first-order state matrix: frequency, damping ratio, mode shape, rigid-body zero modes | issue #4 |
-//! | `locus` | root locus over speed with modes tracked by continuity | issue #4 |
-//! | `critical` | critical speed (scan and refine; convergence reported as data), re-stabilisation | issue #4 |
-//! | `bifurcation` | nonlinear critical speed from λe(ŷ) (describing function), limit-cycle branches | issue #4 |
+//! | `model` | coordinates, elastic elements and creep wheelsets as data; assembly of A, B, C, D, E (eq. 2, 6–8) and the state matrix | now |
+//! | `vehicle` | the paper's bogie vehicle (eq. 1, Fig. 4b): full vehicle, roller rig (clamped or pinned body), bogie, wheelset | now |
+//! | `hqr` | fast eigenvalues of small dense matrices (balance, Hessenberg, Francis QR) and inverse iteration | now |
+//! | `file` | the TOML vehicle file (SI keys, `fixtures/vehicles/README.md`), `--set` overrides, validated | now |
+//! | `modal` | eigenvalues and eigenvectors of the state matrix (faer): frequency, damping ratio, mode shape, rigid-body zero modes | now |
+//! | `locus` | root locus over speed (parallel), modes tracked by eigenvalue and eigenvector continuity | now |
+//! | `critical` | critical speed (scan and regula falsi to 1e-6 m/s, termination as data), further crossings; Newton on the stability boundary as a second method | now |
+//! | `bifurcation` | nonlinear critical speed from λe(ŷ) (describing function), limit-cycle branches | now: λe(ŷ) is an input (the facade takes it from `raildyn-contact`) |
 //!
 //! The crate has no dependency on another raildyn crate today; `bifurcation` will take λe(ŷ) from
 //! `raildyn-contact`, the only edge this crate is allowed.
@@ -71,8 +96,22 @@
 //! - S.D. Iwnicki & A.H. Wickens, *Validation of a MATLAB railway vehicle simulation using a scale
 //!   roller rig*: notation (r0, l, λ), eq. (1)–(9), Appendix 2 (roller-rig parameters).
 
+pub mod bifurcation;
+pub mod critical;
 mod error;
+pub mod file;
+pub mod hqr;
 pub mod kinematic;
+pub mod locus;
+pub mod modal;
+pub mod model;
+pub mod vehicle;
 
+pub use bifurcation::{Bifurcation, BranchPoint, bifurcation};
+pub use critical::{CriticalSpeed, SearchOptions, Termination, critical_speed};
 pub use error::{Result, VehicleError};
 pub use kinematic::ConicalWheelset;
+pub use locus::{RootLocus, root_locus, speed_range};
+pub use modal::{Eigensolver, Mode, ModeKind, modes};
+pub use model::{Assembled, Coordinate, CreepWheelset, Element, LinearModel};
+pub use vehicle::{BodyConstraint, Configuration, VehicleParameters};

@@ -10,7 +10,11 @@ use anyhow::{Context, Result, bail};
 use serde::Serialize;
 use std::time::{Duration, Instant};
 
+mod contact;
+mod criteria;
+mod doe_rsm;
 mod scaling;
+mod vehicle;
 
 /// Timed samples per kernel.
 const SAMPLES: usize = 21;
@@ -35,12 +39,19 @@ struct Timing {
     runs: usize,
 }
 
-/// Every kernel, crate by crate. Names are stable identifiers `crate/what`.
-fn kernels() -> Result<Vec<Kernel>> {
-    let mut all = Vec::new();
-    all.extend(scaling::kernels()?);
-    Ok(all)
-}
+/// A crate's kernels: the crate prefix of their names and the function that sets them up.
+type Group = (&'static str, fn() -> Result<Vec<Kernel>>);
+
+/// Every kernel group, crate by crate. Kernel names are stable identifiers `crate/what`.
+/// A group is set up only when selected, timed, and dropped before the next is set up, so one
+/// crate's fixtures (large buffers, thread pools) cannot slow another's kernels.
+const GROUPS: &[Group] = &[
+    ("scaling/", scaling::kernels),
+    ("vehicle/", vehicle::kernels),
+    ("contact/", contact::kernels),
+    ("doe-rsm/", doe_rsm::kernels),
+    ("criteria/", criteria::kernels),
+];
 
 fn time(kernel: &mut Kernel) -> Timing {
     (kernel.run)();
@@ -91,25 +102,29 @@ pub(super) fn run(options: &Options, raw: &[String]) -> Result<bool> {
             .context("cannot start the release build of xtask")?;
         return Ok(status.success());
     }
-    let mut all = kernels()?;
-    let selected: Vec<&mut Kernel> = all
-        .iter_mut()
-        .filter(|k| {
+    let selects = |name: &str| options.only.as_deref().is_none_or(|p| name.starts_with(p));
+    let groups: Vec<&Group> = GROUPS
+        .iter()
+        // A group may hold a selected kernel when either prefix extends the other.
+        .filter(|(prefix, _)| {
             options
                 .only
                 .as_deref()
-                .is_none_or(|p| k.name.starts_with(p))
+                .is_none_or(|p| prefix.starts_with(p) || p.starts_with(prefix))
         })
         .collect();
-    if selected.is_empty() {
-        bail!("--only {:?} matches no kernel", options.only);
-    }
-    println!("{:<28}  {:>14}  {:>5}", "kernel", "median", "runs");
+    println!("{:<36}  {:>14}  {:>5}", "kernel", "median", "runs");
     let mut timings = Vec::new();
-    for kernel in selected {
-        let t = time(kernel);
-        println!("{:<28}  {:>14}  {:>5}", t.kernel, human(t.median_s), t.runs);
-        timings.push(t);
+    for (_, make) in groups {
+        let mut kernels = make()?;
+        for kernel in kernels.iter_mut().filter(|k| selects(k.name)) {
+            let t = time(kernel);
+            println!("{:<36}  {:>14}  {:>5}", t.kernel, human(t.median_s), t.runs);
+            timings.push(t);
+        }
+    }
+    if timings.is_empty() {
+        bail!("--only {:?} matches no kernel", options.only);
     }
     if let Some(path) = &options.json {
         std::fs::write(path, serde_json::to_string_pretty(&timings)? + "\n")

@@ -167,6 +167,34 @@ pub struct FactorsSpec {
 #[serde(tag = "kind", rename_all = "kebab-case")]
 #[non_exhaustive]
 pub enum CaseInput {
+    /// `raildyn-doe-rsm`: the axial distance α of a central composite design.
+    DoeCcdAlpha(super::doe_rsm::AlphaCase),
+    /// `raildyn-doe-rsm`: the natural value of a coded level (eq. 5–6, Table 3).
+    DoeCoding(super::doe_rsm::CodingCase),
+    /// `raildyn-doe-rsm`: a factor's natural value in replicated runs (Table 4).
+    DoeCategoricalRun(super::doe_rsm::CategoricalRunCase),
+    /// `raildyn-doe-rsm`: a statistic of the stepwise-reduced surface (Tables 5–8).
+    RsmStepwiseFit(super::doe_rsm::StepwiseFitCase),
+    /// `raildyn-doe-rsm`: the maximum of the stepwise-reduced surface (Tables 5 and 9).
+    RsmStepwiseOptimum(super::doe_rsm::StepwiseOptimumCase),
+    /// `raildyn-criteria`: Butterworth sections against scipy's (max |Δ| of the coefficients).
+    CriteriaButterSos(super::criteria::ButterSosCase),
+    /// `raildyn-criteria`: the measured gain of a filtered sinusoid.
+    CriteriaSinusoidGain(super::criteria::SinusoidGainCase),
+    /// `raildyn-criteria`: a Hyndman–Fan quantile of a small sample.
+    CriteriaQuantile(super::criteria::QuantileCase),
+    /// `raildyn-criteria`: a 2 m window mean of a ramp or a step given in distance.
+    CriteriaWindowMean(super::criteria::WindowMeanCase),
+    /// `raildyn-criteria`: a statistic of the whole chain on a synthetic run.
+    CriteriaSyntheticRun(super::criteria::SyntheticRunCase),
+    /// `raildyn-criteria`: a processing default or a limit (the paper's settings).
+    CriteriaSetting(super::criteria::SettingCase),
+    /// `raildyn-vehicle`: the critical speed (or ω) of a vehicle file.
+    VehicleCriticalSpeed(super::vehicle::CriticalCase),
+    /// `raildyn-vehicle`: the kinematic wavenumber of a free wheelset (eigenvalues or Klingel).
+    VehicleFreeWheelset(super::vehicle::FreeWheelsetCase),
+    /// `raildyn-vehicle`: the critical speed (or ω) of a rigid bogie with a yaw spring.
+    VehicleRigidBogie(super::vehicle::RigidBogieCase),
     /// A similarity factor φ_q of a quantity (`factor` is a quantity key, or `density`).
     ScalingFactor {
         /// The strategy and its factors.
@@ -192,6 +220,70 @@ pub enum CaseInput {
         factors: FactorsSpec,
         /// Which measure.
         measure: String,
+    },
+    /// A Hertz contact quantity (`a`, `b` [m], `max_pressure` [Pa], `approach` [m]) of two
+    /// identical bodies (E, ν) under load N with curvature sums A, B.
+    ContactHertz {
+        /// Normal load N [N].
+        load: f64,
+        /// Curvature sum A along the rolling direction [1/m].
+        curvature_rolling: f64,
+        /// Curvature sum B lateral [1/m].
+        curvature_lateral: f64,
+        /// Young's modulus E [Pa] of both bodies.
+        youngs_modulus: f64,
+        /// Poisson's ratio ν [-] of both bodies.
+        poisson_ratio: f64,
+        /// `a`, `b`, `max_pressure` or `approach`.
+        output: String,
+    },
+    /// One of Kalker's coefficients (`c11`, `c22`, `c23`, `c33`) at a/b and ν.
+    ContactKalker {
+        /// Axis ratio a/b [-].
+        axis_ratio: f64,
+        /// Poisson's ratio ν [-].
+        poisson_ratio: f64,
+        /// `c11`, `c22`, `c23` or `c33`.
+        coefficient: String,
+    },
+    /// Nadal's limit (Y/Q)lim for flange angle δ [rad] and friction μ [-].
+    ContactNadal {
+        /// Flange angle δ [rad].
+        flange_angle: f64,
+        /// Friction coefficient μ [-].
+        friction: f64,
+    },
+    /// The flange angle δ [rad] of a built-in wheel profile (`s1002`).
+    ContactFlangeAngle {
+        /// The profile name.
+        wheel: String,
+    },
+    /// tan γe of a cone Δr = 2·slope·y by a method (`en15302`, `regression`, `harmonic`).
+    ContactConeConicity {
+        /// The cone slope λ [-].
+        slope: f64,
+        /// Amplitude ŷ [m].
+        amplitude: f64,
+        /// The method.
+        method: String,
+    },
+    /// tan γe of a wheelset on track from profile files under `fixtures/` (mm `.dat`), rails used
+    /// as they are in the track frame.
+    ContactConicity {
+        /// Wheel profile file, relative to `fixtures/` (both wheels).
+        wheel: String,
+        /// Rail profile file, relative to `fixtures/` (both rails, already inclined).
+        rail: String,
+        /// Track gauge [m].
+        gauge: f64,
+        /// Flange-back distance [m].
+        flange_back: f64,
+        /// Wheel radius r₀ [m] (both wheels).
+        wheel_radius: f64,
+        /// Amplitude ŷ [m].
+        amplitude: f64,
+        /// The method.
+        method: String,
     },
 }
 

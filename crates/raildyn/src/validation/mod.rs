@@ -33,8 +33,12 @@
 //! ```
 
 mod case;
+mod contact;
+pub mod criteria;
+pub mod doe_rsm;
 mod scaling;
 mod table;
+pub mod vehicle;
 
 pub use case::{Case, CaseFile, CaseInput, Differs, FactorsSpec, Tolerance, ToleranceKind};
 pub use table::render_table;
@@ -317,6 +321,20 @@ pub fn evaluate_case(file: &CaseFile, case: &Case) -> Row {
 /// Dispatch a case input to the crate that computes it.
 fn compute(input: &CaseInput) -> Result<f64, String> {
     match input {
+        CaseInput::DoeCcdAlpha(c) => doe_rsm::alpha(c),
+        CaseInput::DoeCoding(c) => doe_rsm::coding(c),
+        CaseInput::DoeCategoricalRun(c) => doe_rsm::categorical_run(c),
+        CaseInput::RsmStepwiseFit(c) => doe_rsm::stepwise_fit(c),
+        CaseInput::RsmStepwiseOptimum(c) => doe_rsm::stepwise_optimum(c),
+        CaseInput::CriteriaButterSos(c) => criteria::butter_sos(c),
+        CaseInput::CriteriaSinusoidGain(c) => criteria::sinusoid_gain(c),
+        CaseInput::CriteriaQuantile(c) => criteria::quantile(c),
+        CaseInput::CriteriaWindowMean(c) => criteria::window_mean(c),
+        CaseInput::CriteriaSyntheticRun(c) => criteria::synthetic_run(c),
+        CaseInput::CriteriaSetting(c) => criteria::setting(c),
+        CaseInput::VehicleCriticalSpeed(c) => vehicle::critical_case(c),
+        CaseInput::VehicleFreeWheelset(c) => vehicle::free_wheelset(c),
+        CaseInput::VehicleRigidBogie(c) => vehicle::rigid_bogie(c),
         CaseInput::ScalingFactor { factors, factor } => scaling::factor(factors, factor),
         CaseInput::ScaledParameter {
             factors,
@@ -325,6 +343,53 @@ fn compute(input: &CaseInput) -> Result<f64, String> {
             direction,
         } => scaling::scaled_parameter(factors, quantity, *value, *direction),
         CaseInput::SimilarityDefect { factors, measure } => scaling::similarity(factors, measure),
+        CaseInput::ContactHertz {
+            load,
+            curvature_rolling,
+            curvature_lateral,
+            youngs_modulus,
+            poisson_ratio,
+            output,
+        } => contact::hertz(
+            *load,
+            *curvature_rolling,
+            *curvature_lateral,
+            *youngs_modulus,
+            *poisson_ratio,
+            output,
+        ),
+        CaseInput::ContactKalker {
+            axis_ratio,
+            poisson_ratio,
+            coefficient,
+        } => contact::kalker(*axis_ratio, *poisson_ratio, coefficient),
+        CaseInput::ContactNadal {
+            flange_angle,
+            friction,
+        } => contact::nadal(*flange_angle, *friction),
+        CaseInput::ContactFlangeAngle { wheel } => contact::flange_angle(wheel),
+        CaseInput::ContactConeConicity {
+            slope,
+            amplitude,
+            method,
+        } => contact::cone_conicity(*slope, *amplitude, method),
+        CaseInput::ContactConicity {
+            wheel,
+            rail,
+            gauge,
+            flange_back,
+            wheel_radius,
+            amplitude,
+            method,
+        } => contact::conicity(&contact::TrackCase {
+            wheel,
+            rail,
+            gauge: *gauge,
+            flange_back: *flange_back,
+            wheel_radius: *wheel_radius,
+            amplitude: *amplitude,
+            method,
+        }),
     }
 }
 

@@ -1,0 +1,112 @@
+//! `raildyn filter`: low-pass filter every column of a CSV but `time` with the Butterworth filter
+//! of `raildyn-criteria` (scipy `butter` + `sosfiltfilt`, or causal), and write a CSV back.
+
+use super::criteria::read_csv;
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args;
+use raildyn::criteria::{Butterworth, CriteriaError, FilterMode};
+use raildyn::format::significant;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Relative tolerance between --sample-rate and the rate of a `time` column [-]: times written
+/// with six or more significant digits.
+const RATE_MATCH: f64 = 1e-6;
+
+/// Options of `raildyn filter`.
+#[derive(Args)]
+pub(crate) struct FilterArgs {
+    /// CSV file with a header row; every column but `time` is filtered.
+    #[arg(long, value_name = "FILE.csv")]
+    input: PathBuf,
+    /// Sample rate fs [Hz] (checked against the `time` column if there is one).
+    #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
+    sample_rate: f64,
+    /// Low-pass cut-off fc [Hz].
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 20.0,
+        allow_negative_numbers = true
+    )]
+    cutoff_hz: f64,
+    /// Butterworth order N.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    order: usize,
+    /// Filter causally (forward only, from the steady state of the first sample) instead of zero
+    /// phase.
+    #[arg(long)]
+    causal: bool,
+    /// CSV file to write (same header; numbers with full precision).
+    #[arg(long, value_name = "FILE.csv")]
+    output: PathBuf,
+}
+
+/// Run `raildyn filter`: a one-line summary to print.
+pub(crate) fn run(args: &FilterArgs) -> Result<String> {
+    let filter =
+        Butterworth::new(args.order, args.cutoff_hz, args.sample_rate).map_err(|e| match e {
+            CriteriaError::InvalidFilterOrder(_) => anyhow!("--order: {e}"),
+            CriteriaError::NonPositive { name, .. } if name.contains("fs") => {
+                anyhow!("--sample-rate: {e}")
+            }
+            other => anyhow!("--cutoff-hz: {other}"),
+        })?;
+    let table = read_csv("--input", &args.input)?;
+    let rows = table.columns.first().map_or(0, Vec::len);
+    if let Some(time) = table.column("time") {
+        if rows >= 2 {
+            let rate = (rows - 1) as f64 / (time[rows - 1] - time[0]);
+            // A NaN rate (a constant time column) fails too.
+            let matches = (rate - args.sample_rate).abs() <= RATE_MATCH * args.sample_rate;
+            if !matches {
+                bail!(
+                    "--sample-rate: {} Hz, but the time column is sampled at {} Hz",
+                    args.sample_rate,
+                    significant(rate)
+                );
+            }
+        }
+    }
+    let mode = if args.causal {
+        FilterMode::Causal
+    } else {
+        FilterMode::ZeroPhase
+    };
+    let mut columns = Vec::with_capacity(table.columns.len());
+    for (name, column) in table.names.iter().zip(&table.columns) {
+        if name == "time" {
+            columns.push(column.clone());
+            continue;
+        }
+        let y = filter.apply(column, mode).map_err(|e| match e {
+            CriteriaError::NonFiniteSample { row, value, .. } => {
+                anyhow!("--input: column {name}, data row {row}: sample is not finite ({value})")
+            }
+            other => anyhow!("--input: column {name}: {other}"),
+        })?;
+        columns.push(y);
+    }
+    let mut out = table.names.join(",");
+    out.push('\n');
+    for i in 0..rows {
+        for (k, c) in columns.iter().enumerate() {
+            if k > 0 {
+                out.push(',');
+            }
+            let _ = write!(out, "{}", c[i]);
+        }
+        out.push('\n');
+    }
+    std::fs::write(&args.output, out)
+        .with_context(|| format!("--output: cannot write {}", args.output.display()))?;
+    let filtered = table.names.iter().filter(|n| *n != "time").count();
+    Ok(format!(
+        "filtered {filtered} columns × {rows} rows: Butterworth N = {}, fc = {} Hz, fs = {} Hz, {} → {}\n",
+        args.order,
+        significant(args.cutoff_hz),
+        significant(args.sample_rate),
+        if args.causal { "causal" } else { "zero phase" },
+        args.output.display()
+    ))
+}

@@ -1,0 +1,57 @@
+//! Benchmark kernels of `raildyn-contact` (issue 3): the Δr(y) sweep of two tabulated profiles and
+//! a conicity curve from a Δr table.
+
+use super::Kernel;
+use anyhow::{Context, Result};
+use raildyn::contact::conicity::{ConicityMethod, DeltaRTable, conicity_curve};
+use raildyn::contact::geometry::{WheelsetTrack, WheelsetTrackSpec};
+use raildyn::contact::profile::{Profile, RailProfile, WheelProfile};
+use std::hint::black_box;
+
+fn profile(name: &str) -> Result<Profile> {
+    let path = super::super::workspace_root()
+        .join("fixtures/en15302")
+        .join(name);
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    Ok(Profile::from_mm_text(&text)?)
+}
+
+/// `contact/delta-r-1000pt`: Δr(y) over ±10 mm at 0.01 mm steps (2001 positions) for EN 15302
+/// wheel A on rail A, 1000 points each; `contact/conicity-curve`: tan γe at 1–10 mm in 0.1 mm
+/// steps (91 amplitudes, reference method) from that Δr table.
+pub(super) fn kernels() -> Result<Vec<Kernel>> {
+    let wheel = WheelProfile::new(profile("RUIC519A.dat")?)?;
+    let rail = RailProfile::in_track_frame(profile("SUIC519A.dat")?)?;
+    let track = WheelsetTrack::new(&WheelsetTrackSpec {
+        left_wheel: &wheel,
+        right_wheel: &wheel,
+        left_rail: &rail,
+        right_rail: &rail,
+        gauge: 1.435,
+        flange_back: 1.360,
+        left_radius: 0.46,
+        right_radius: 0.46,
+    })?;
+    // A wider table so that 10 mm amplitudes stay inside it (reference method: turning points
+    // within ±2ŷ of the centre).
+    let wide = DeltaRTable::from_geometry(&track.sweep(-0.012, 0.012, 2401)?)?;
+    let amplitudes: Vec<f64> = (10..=100).map(|i| f64::from(i) * 1e-4).collect();
+    conicity_curve(&wide, &amplitudes, ConicityMethod::En15302)?;
+    Ok(vec![
+        Kernel {
+            name: "contact/delta-r-1000pt",
+            run: Box::new(move || {
+                black_box(track.sweep(black_box(-0.010), 0.010, 2001).ok());
+            }),
+        },
+        Kernel {
+            name: "contact/conicity-curve",
+            run: Box::new(move || {
+                black_box(
+                    conicity_curve(black_box(&wide), &amplitudes, ConicityMethod::En15302).ok(),
+                );
+            }),
+        },
+    ])
+}
