@@ -3,7 +3,7 @@
 //! The eigenproblems of the speeds are independent and solved in parallel (rayon); the tracking
 //! pass is sequential. Each eigenvalue at speed k+1 is matched to a branch by its distance from
 //! the branch's linear prediction in u = 1/V, λ̂ᵢ = λᵢ(k) + (λᵢ(k) − λᵢ(k−1))·Δu_k/Δu_(k−1), relative to the
-//! eigenvalues' size; where candidates come within a factor [`TIE`] of each other, the loss of
+//! eigenvalues' size; where candidates come within a factor 4 of each other, the loss of
 //! eigenvector parallelism (vectors from a full eigendecomposition at the two speeds, computed only
 //! then) is added:
 //!
