@@ -1,44 +1,19 @@
 //! The `raildyn` command line as scripts use it: the JSON keys and option names are a contract
 //! (issue 2, §4), and errors name the offending option and value.
 
+mod common;
+use common::{fixture, json, num, raildyn};
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
 /// JSON numbers are printed with full precision; the factors are exact to a few ulps.
 const ULPS: f64 = 1e-14;
-
-fn raildyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-        .args(args)
-        .output()
-        .expect("the raildyn binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = raildyn(args);
-    assert!(
-        out.status.success(),
-        "raildyn {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
-
-fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
 
 fn temp_file(name: &str, text: &str) -> PathBuf {
     let path = std::env::temp_dir().join(format!("raildyn-cli-{}-{name}", std::process::id()));
     std::fs::write(&path, text).expect("temp file is writable");
     path
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().expect("a JSON number")
 }
 
 #[test]

@@ -1,31 +1,15 @@
 //! The contact subcommands as scripts use them (issue 3): `hertz`, `kalker`, `conicity`, `nadal`,
 //! their option names and JSON keys, and errors that name the offending option.
 
+mod common;
+use common::{fixture, json, raildyn};
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// CONTACT prints four significant digits.
 const CONTACT_4_DIGITS: f64 = 5e-4;
 /// Kalker's table values are reproduced at grid points up to roundings.
 const AT_NODES: f64 = 1e-12;
-
-fn raildyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-        .args(args)
-        .output()
-        .expect("the raildyn binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = raildyn(args);
-    assert!(
-        out.status.success(),
-        "raildyn {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
 
 fn fails_naming(args: &[&str], needle: &str) {
     let out = raildyn(args);
@@ -35,12 +19,6 @@ fn fails_naming(args: &[&str], needle: &str) {
         err.contains(needle),
         "stderr of {args:?} lacks '{needle}': {err}"
     );
-}
-
-fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
 }
 
 fn number(v: &Value, key: &str) -> f64 {

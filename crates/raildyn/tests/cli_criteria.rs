@@ -1,19 +1,15 @@
 //! `raildyn criteria` and `raildyn filter` as scripts use them: the JSON keys and option names
 //! are a contract (issue 5), and bad input names the option, channel and row.
 
+mod common;
+use common::{num, raildyn};
+
 use serde_json::Value;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 /// A constant ratio Y = r·Q through the linear chain: rounding of a few thousand operations.
 const LINEAR_IDENTITY: f64 = 1e-9;
-
-fn raildyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-        .args(args)
-        .output()
-        .expect("the raildyn binary runs")
-}
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -47,10 +43,6 @@ fn run_csv(edit: impl Fn(usize, &mut Vec<String>)) -> String {
         text.push('\n');
     }
     text
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().expect("a JSON number")
 }
 
 #[test]

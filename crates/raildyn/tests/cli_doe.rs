@@ -1,32 +1,11 @@
 //! `raildyn doe` as scripts use it: the JSON keys (`alpha`, `runs[].id|coded|natural|level`) and
 //! the option names are a contract (issue 6); bad input names the option and value.
 
-use serde_json::Value;
-use std::process::{Command, Output};
+mod common;
+use common::{json, num, raildyn};
 
 /// Coded levels are printed with full precision: α = 8^¼ to a few ulps.
 const ULPS: f64 = 1e-14;
-
-fn raildyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-        .args(args)
-        .output()
-        .expect("the raildyn binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = raildyn(args);
-    assert!(
-        out.status.success(),
-        "raildyn {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().expect("a JSON number")
-}
 
 /// Freight paper eq. 7 and Table 4: the rotatable CCD, k = 3, one centre run, replicated over the
 /// Lenoir-link levels; run 14 is the axial run (0, 0, +α) at 110 km/h.

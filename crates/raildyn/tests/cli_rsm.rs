@@ -1,29 +1,13 @@
 //! `raildyn rsm fit` as scripts use it: the JSON keys (`terms`, `anova`, `r_squared`,
 //! `adj_r_squared`, `press`, `pred_r_squared`, `optimum`) are a contract (issue 6).
 
+mod common;
+use common::{fixture, num, raildyn};
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// Table 6 prints its figures to 6 decimals.
 const TABLE_6_DECIMALS: f64 = 5e-7;
-
-fn raildyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-        .args(args)
-        .output()
-        .expect("the raildyn binary runs")
-}
-
-fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures")
-        .join(rel)
-}
-
-fn num(v: &Value) -> f64 {
-    v.as_f64().expect("a JSON number")
-}
 
 /// The W3L data consistent with Table 6: stepwise keeps 1, x1, x3; the maximum on [−α, α]³ is
 /// Table 9's 0.723 at x1 = x3 = α.

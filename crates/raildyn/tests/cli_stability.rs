@@ -1,9 +1,10 @@
 //! `raildyn stability` as scripts use it: the JSON keys of issue 4 are a contract, and bad input
 //! names the key and value.
 
-use serde_json::Value;
+mod common;
+use common::{json, raildyn};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 /// The critical speed is refined to 1e-6 m/s; its recorded second-method value (Newton).
 const RIG_PINNED_CRITICAL_SPEED: f64 = 38.096_348_583_358_264;
@@ -11,23 +12,6 @@ const SEARCH: f64 = 2e-6;
 
 fn rig() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/vehicles/iwnicki-roller-rig.toml")
-}
-
-fn raildyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_raildyn"))
-        .args(args)
-        .output()
-        .expect("the raildyn binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = raildyn(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
 }
 
 #[test]

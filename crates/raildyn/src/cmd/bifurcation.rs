@@ -6,7 +6,7 @@ use anyhow::{Context, Result, anyhow};
 use clap::Args;
 use raildyn::contact::conicity::{ConicityMethod, DeltaRTable, conicity_curve};
 use raildyn::format::significant;
-use raildyn::vehicle::{SearchOptions, bifurcation, file};
+use raildyn::vehicle::{SearchOptions, bifurcation};
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -39,15 +39,7 @@ pub(crate) struct BifurcationArgs {
 
 /// Run `raildyn bifurcation`.
 pub(crate) fn run(args: &BifurcationArgs) -> Result<String> {
-    let text = std::fs::read_to_string(&args.vehicle)
-        .with_context(|| format!("--vehicle: cannot read {}", args.vehicle.display()))?;
-    let overrides = args
-        .set
-        .iter()
-        .map(|s| file::parse_override(s).map_err(|e| anyhow!("--set: {e}")))
-        .collect::<Result<Vec<_>>>()?;
-    let vehicle = file::parse(&text, &overrides)
-        .map_err(|e| anyhow!("--vehicle {}: {e}", args.vehicle.display()))?;
+    let vehicle = super::stability::load_vehicle(&args.vehicle, &args.set)?;
     let rdf = std::fs::read_to_string(&args.rdf)
         .with_context(|| format!("--rdf: cannot read {}", args.rdf.display()))?;
     let table =

@@ -40,17 +40,23 @@ fn parse_speeds(text: &str) -> Result<(f64, f64, f64)> {
     Ok((num(parts[0])?, num(parts[1])?, num(parts[2])?))
 }
 
-/// Run `raildyn stability`.
-pub(crate) fn run(args: &StabilityArgs) -> Result<String> {
-    let text = std::fs::read_to_string(&args.vehicle)
-        .with_context(|| format!("--vehicle: cannot read {}", args.vehicle.display()))?;
-    let overrides = args
-        .set
+/// Read a vehicle file and apply `--set` overrides; errors name the option and file.
+pub(crate) fn load_vehicle(
+    path: &std::path::Path,
+    set: &[String],
+) -> Result<raildyn::vehicle::VehicleParameters> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("--vehicle: cannot read {}", path.display()))?;
+    let overrides = set
         .iter()
         .map(|s| file::parse_override(s).map_err(|e| anyhow!("--set: {e}")))
         .collect::<Result<Vec<_>>>()?;
-    let params = file::parse(&text, &overrides)
-        .map_err(|e| anyhow!("--vehicle {}: {e}", args.vehicle.display()))?;
+    file::parse(&text, &overrides).map_err(|e| anyhow!("--vehicle {}: {e}", path.display()))
+}
+
+/// Run `raildyn stability`.
+pub(crate) fn run(args: &StabilityArgs) -> Result<String> {
+    let params = load_vehicle(&args.vehicle, &args.set)?;
     let model = params.model()?;
     let (from, to, step) = parse_speeds(&args.speeds)?;
     let speeds = vehicle::speed_range(from, to, step).map_err(|e| anyhow!("--speeds: {e}"))?;
