@@ -6,6 +6,7 @@
 //! plain numbers separated by commas. Speeds are given in km/h on the command line and converted
 //! here, once.
 
+use super::filter::LowPassArgs;
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
 use raildyn::criteria::{
@@ -37,20 +38,8 @@ pub(crate) struct CriteriaArgs {
     /// Static wheel loads Q0 [N]: `1L=…,1R=…,…` for every wheel, or one VALUE for all.
     #[arg(long, value_name = "1L=Q0,…|VALUE", allow_negative_numbers = true)]
     static_load_n: String,
-    /// Low-pass cut-off fc [Hz].
-    #[arg(
-        long,
-        value_name = "HZ",
-        default_value_t = 20.0,
-        allow_negative_numbers = true
-    )]
-    cutoff_hz: f64,
-    /// Butterworth order N.
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    order: usize,
-    /// Filter causally (forward only) instead of zero phase.
-    #[arg(long)]
-    causal: bool,
+    #[command(flatten)]
+    pub(crate) low_pass: LowPassArgs,
     /// Sliding-window length [m].
     #[arg(
         long,
@@ -255,7 +244,7 @@ fn sampling(args: &CriteriaArgs, table: &Table) -> Result<Sampling> {
         }
         (None, Some(_), None) => bail!(
             "--speed-kmh: a distance-sampled input needs the speed to turn the {} Hz cut-off into a spatial one",
-            args.cutoff_hz
+            args.low_pass.cutoff_hz
         ),
         (None, None, _) => bail!("--input: the CSV needs a `time` [s] or `distance` [m] column"),
     }
@@ -348,9 +337,9 @@ fn settings(args: &CriteriaArgs) -> Result<Settings> {
         .transpose()
         .map_err(|e| anyhow!("--delta-q-limit: {e}"))?;
     Ok(Settings {
-        order: args.order,
-        cutoff: args.cutoff_hz,
-        mode: if args.causal {
+        order: args.low_pass.order,
+        cutoff: args.low_pass.cutoff_hz,
+        mode: if args.low_pass.causal {
             FilterMode::Causal
         } else {
             FilterMode::ZeroPhase

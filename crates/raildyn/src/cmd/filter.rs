@@ -13,6 +13,27 @@ use std::path::PathBuf;
 /// with six or more significant digits.
 const RATE_MATCH: f64 = 1e-6;
 
+/// The low-pass options `raildyn criteria` and `raildyn filter` share (EN 14363: 4th order,
+/// 20 Hz, zero phase by default).
+#[derive(Args)]
+pub(crate) struct LowPassArgs {
+    /// Low-pass cut-off fc [Hz].
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 20.0,
+        allow_negative_numbers = true
+    )]
+    pub(crate) cutoff_hz: f64,
+    /// Butterworth order N.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub(crate) order: usize,
+    /// Filter causally (forward only, from the steady state of the first sample) instead of zero
+    /// phase.
+    #[arg(long)]
+    pub(crate) causal: bool,
+}
+
 /// Options of `raildyn filter`.
 #[derive(Args)]
 pub(crate) struct FilterArgs {
@@ -22,21 +43,8 @@ pub(crate) struct FilterArgs {
     /// Sample rate fs [Hz] (checked against the `time` column if there is one).
     #[arg(long, value_name = "HZ", allow_negative_numbers = true)]
     sample_rate: f64,
-    /// Low-pass cut-off fc [Hz].
-    #[arg(
-        long,
-        value_name = "HZ",
-        default_value_t = 20.0,
-        allow_negative_numbers = true
-    )]
-    cutoff_hz: f64,
-    /// Butterworth order N.
-    #[arg(long, value_name = "N", default_value_t = 4)]
-    order: usize,
-    /// Filter causally (forward only, from the steady state of the first sample) instead of zero
-    /// phase.
-    #[arg(long)]
-    causal: bool,
+    #[command(flatten)]
+    pub(crate) low_pass: LowPassArgs,
     /// CSV file to write (same header; numbers with full precision).
     #[arg(long, value_name = "FILE.csv")]
     output: PathBuf,
@@ -44,14 +52,18 @@ pub(crate) struct FilterArgs {
 
 /// Run `raildyn filter`: a one-line summary to print.
 pub(crate) fn run(args: &FilterArgs) -> Result<String> {
-    let filter =
-        Butterworth::new(args.order, args.cutoff_hz, args.sample_rate).map_err(|e| match e {
-            CriteriaError::InvalidFilterOrder(_) => anyhow!("--order: {e}"),
-            CriteriaError::NonPositive { name, .. } if name.contains("fs") => {
-                anyhow!("--sample-rate: {e}")
-            }
-            other => anyhow!("--cutoff-hz: {other}"),
-        })?;
+    let filter = Butterworth::new(
+        args.low_pass.order,
+        args.low_pass.cutoff_hz,
+        args.sample_rate,
+    )
+    .map_err(|e| match e {
+        CriteriaError::InvalidFilterOrder(_) => anyhow!("--order: {e}"),
+        CriteriaError::NonPositive { name, .. } if name.contains("fs") => {
+            anyhow!("--sample-rate: {e}")
+        }
+        other => anyhow!("--cutoff-hz: {other}"),
+    })?;
     let table = read_csv("--input", &args.input)?;
     let rows = table.columns.first().map_or(0, Vec::len);
     if let Some(time) = table.column("time") {
@@ -68,7 +80,7 @@ pub(crate) fn run(args: &FilterArgs) -> Result<String> {
             }
         }
     }
-    let mode = if args.causal {
+    let mode = if args.low_pass.causal {
         FilterMode::Causal
     } else {
         FilterMode::ZeroPhase
@@ -103,10 +115,14 @@ pub(crate) fn run(args: &FilterArgs) -> Result<String> {
     let filtered = table.names.iter().filter(|n| *n != "time").count();
     Ok(format!(
         "filtered {filtered} columns × {rows} rows: Butterworth N = {}, fc = {} Hz, fs = {} Hz, {} → {}\n",
-        args.order,
-        significant(args.cutoff_hz),
+        args.low_pass.order,
+        significant(args.low_pass.cutoff_hz),
         significant(args.sample_rate),
-        if args.causal { "causal" } else { "zero phase" },
+        if args.low_pass.causal {
+            "causal"
+        } else {
+            "zero phase"
+        },
         args.output.display()
     ))
 }
