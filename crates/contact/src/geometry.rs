@@ -28,10 +28,22 @@
 //! positive when the surface rises outwards (the flange side of a wheel).
 //!
 //! Flange contact on a wheel is reported when its contact angle reaches
-//! [`FLANGE_CONTACT_ANGLE`], when its contact point lies at or beyond (towards the flange tip)
-//! the steepest point of its flange flank (a climbing flange), or when a second contact
-//! (two-point contact) exists: a gap minimum more than [`TWO_POINT_SEPARATION`] from the first,
-//! within [`TWO_POINT_CLEARANCE`] of touching.
+//! [`FLANGE_CONTACT_ANGLE`] or when its contact point lies at or beyond (towards the flange tip)
+//! the steepest point of its flange flank (a climbing flange). A second contact (two-point
+//! contact: a gap minimum more than [`TWO_POINT_SEPARATION`] from the first, within
+//! [`TWO_POINT_CLEARANCE`] of touching) is reported on its own: it also happens where the contact
+//! jumps from the tread to the flange root, which is not flange contact.
+//!
+//! ## Roll: solved or neglected ([`RollModel`])
+//! [`RollModel::Solved`] is the rigid wheelset above: y is the lateral displacement of the axle
+//! centre and the roll φ rotates the wheels about it, which moves both contact zones sideways by
+//! about r₀·φ. [`RollModel::Neglected`] translates the wheelset by y only (φ = 0) and lets each
+//! wheel touch its rail at its own smallest gap. The latter is the convention of the EN 15302
+//! reference Δr functions (Annex E): the standard's tabulated Δr of cases E1–E9, computed from the
+//! same reference profiles, are reproduced with a median deviation of 0.0002–0.026 mm with the
+//! roll neglected, against 0.04–0.25 mm with it solved, whose Δr(y) runs ahead by Δy ≈ r₀·φ
+//! (≈ 0.3 mm of y at the flange of wheel A; `fixtures/README.md`, section `en15302/`). The roll
+//! itself is small (< 1 mrad on the tread).
 //!
 //! ## References
 //! - EN 15302, *Method for determining the equivalent conicity*, §5–6 (rigid contact, wheelset
@@ -60,6 +72,37 @@ pub const LOCAL_HALF_WIDTH: f64 = 0.002;
 /// Iteration cap of the roll search; reaching it is reported, not an error.
 pub const MAX_ROLL_ITERATIONS: usize = 60;
 
+/// How the wheelset's roll enters the contact search (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RollModel {
+    /// Roll solved so that both wheels touch at one height; the wheelset rotates about its axle
+    /// centre, and y is the axle centre's lateral displacement (the rigid wheelset).
+    #[default]
+    Solved,
+    /// Roll neglected: the wheelset is translated by y only and each wheel touches its rail at
+    /// its own smallest gap (the convention of the EN 15302 reference Δr functions).
+    Neglected,
+}
+
+impl RollModel {
+    /// `solved` or `neglected`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "solved" => Some(Self::Solved),
+            "neglected" => Some(Self::Neglected),
+            _ => None,
+        }
+    }
+
+    /// The name [`RollModel::from_name`] reads.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Solved => "solved",
+            Self::Neglected => "neglected",
+        }
+    }
+}
+
 /// Wheel and rail of one side.
 #[derive(Debug, Clone, PartialEq)]
 struct Side {
@@ -83,6 +126,85 @@ struct Side {
     max_eta: f64,
     /// Slope dz/dη of each rail segment [-].
     rail_slope: Vec<f64>,
+    /// Range minima of ζ_w (bounds of the wheel's height over an index range).
+    wheel_zeta_min: RangeMin,
+    /// Range maxima of z_r, as minima of −z_r.
+    rail_z_max: RangeMin,
+    /// Buckets over η_r.
+    rail_buckets: Buckets,
+    /// Buckets over η_w.
+    wheel_buckets: Buckets,
+}
+
+/// Uniform buckets over a strictly increasing sequence: the index of the last point before a
+/// value in O(1) (the bucket's first index, then a step or two).
+#[derive(Debug, Clone, PartialEq)]
+struct Buckets {
+    origin: f64,
+    inverse_width: f64,
+    first: Vec<usize>,
+}
+
+impl Buckets {
+    fn new(xs: &[f64]) -> Self {
+        let count = xs.len().max(2);
+        let origin = xs[0];
+        let inverse_width = (count - 1) as f64 / (xs[xs.len() - 1] - origin);
+        let first = (0..count)
+            .map(|k| {
+                xs.partition_point(|&x| x < origin + k as f64 / inverse_width)
+                    .saturating_sub(1)
+            })
+            .collect();
+        Self {
+            origin,
+            inverse_width,
+            first,
+        }
+    }
+
+    /// The largest i < `xs.len() − 1` with xs\[i\] < `value`, or 0 (`xs` the sequence of `new`).
+    fn locate(&self, xs: &[f64], value: f64) -> usize {
+        let k = ((value - self.origin) * self.inverse_width).max(0.0) as usize;
+        let mut i = self.first[k.min(self.first.len() - 1)];
+        while i + 2 < xs.len() && xs[i + 1] < value {
+            i += 1;
+        }
+        while i > 0 && xs[i] >= value {
+            i -= 1;
+        }
+        i
+    }
+}
+
+/// Range minima of a sequence in O(1) per query (a sparse table: level l holds the minima of
+/// the windows of 2ˡ points).
+#[derive(Debug, Clone, PartialEq)]
+struct RangeMin {
+    levels: Vec<Vec<f64>>,
+}
+
+impl RangeMin {
+    fn new(values: &[f64]) -> Self {
+        let mut levels = vec![values.to_vec()];
+        let mut width = 1;
+        while 2 * width <= values.len() {
+            let previous = &levels[levels.len() - 1];
+            let next = (0..=values.len() - 2 * width)
+                .map(|i| previous[i].min(previous[i + width]))
+                .collect();
+            levels.push(next);
+            width *= 2;
+        }
+        Self { levels }
+    }
+
+    /// The minimum over indices `a..=b` (a ≤ b).
+    fn min(&self, a: usize, b: usize) -> f64 {
+        let level = (usize::BITS - 1 - (b - a + 1).leading_zeros()) as usize;
+        let row = &self.levels[level];
+        row[a].min(row[b + 1 - (1 << level)])
+    }
 }
 
 impl Side {
@@ -122,6 +244,10 @@ impl Side {
             max_zeta,
             max_eta,
             rail_slope,
+            wheel_zeta_min: RangeMin::new(&wheel_zeta),
+            rail_z_max: RangeMin::new(&rail_z.iter().map(|z| -z).collect::<Vec<_>>()),
+            rail_buckets: Buckets::new(&rail_eta),
+            wheel_buckets: Buckets::new(&wheel_eta),
             wheel_eta,
             wheel_zeta,
             wheel_own: wp.lateral().to_vec(),
@@ -174,7 +300,7 @@ pub struct GeometryPoint {
     pub displacement: f64,
     /// Rolling-radius difference Δr = r_L − r_R [m].
     pub delta_r: f64,
-    /// Roll angle φ [rad], positive with the left wheel up.
+    /// Roll angle φ [rad], positive with the left wheel up (0 with [`RollModel::Neglected`]).
     pub roll: f64,
     /// Left wheel's contact.
     pub left: ContactPoint,
@@ -182,9 +308,10 @@ pub struct GeometryPoint {
     pub right: ContactPoint,
     /// Flange contact on either wheel (see the module docs).
     pub flange_contact: bool,
-    /// Iterations of the roll search.
+    /// Iterations of the roll search (0 with [`RollModel::Neglected`]).
     pub iterations: usize,
-    /// Final residual |d_L − d_R| [m] of the roll equation.
+    /// Final residual |d_L − d_R| [m] of the roll equation (0 with [`RollModel::Neglected`],
+    /// where each wheel is lowered onto its rail on its own).
     pub residual: f64,
 }
 
@@ -200,6 +327,7 @@ pub struct WheelsetTrack {
     left: Side,
     right: Side,
     nominal_radii: (f64, f64),
+    roll_model: RollModel,
 }
 
 /// The wheels, rails and dimensions of a [`WheelsetTrack`].
@@ -268,7 +396,21 @@ impl WheelsetTrack {
                 spec.right_radius,
             ),
             nominal_radii: (spec.left_radius, spec.right_radius),
+            roll_model: RollModel::default(),
         })
+    }
+
+    /// The same track with the roll treated by `roll_model` (the default is
+    /// [`RollModel::Solved`]).
+    #[must_use]
+    pub fn with_roll_model(mut self, roll_model: RollModel) -> Self {
+        self.roll_model = roll_model;
+        self
+    }
+
+    /// How the roll is treated.
+    pub fn roll_model(&self) -> RollModel {
+        self.roll_model
     }
 
     /// Nominal radii (left, right) r₀ [m].
@@ -311,7 +453,11 @@ impl WheelsetTrack {
             0.0
         };
         let mut solution = None;
-        if let Some((hl, hr)) = hint {
+        if self.roll_model == RollModel::Neglected {
+            // One global search per side at φ = 0: nothing to iterate.
+            let (_, l, r) = self.residual(displacement, 0.0, None, scratch)?;
+            solution = Some((0.0, 0.0, l, r, 0));
+        } else if let Some((hl, hr)) = hint {
             let windows = [
                 (hl - LOCAL_HALF_WIDTH, hl + LOCAL_HALF_WIDTH),
                 (hr - LOCAL_HALF_WIDTH, hr + LOCAL_HALF_WIDTH),
@@ -332,8 +478,8 @@ impl WheelsetTrack {
             Some(s) => s,
             None => self.newton(displacement, phi0, None, scratch)?,
         };
-        let left = contact_point(&self.left, &l, &scratch.0.gaps);
-        let right = contact_point(&self.right, &r, &scratch.1.gaps);
+        let left = contact_point(&self.left, &l, &scratch.0);
+        let right = contact_point(&self.right, &r, &scratch.1);
         let flange_contact = left.flange || right.flange;
         Ok((
             GeometryPoint {
@@ -457,13 +603,14 @@ impl WheelsetTrack {
 }
 
 /// The contact point of one side from its smallest-gap candidate and all candidate gaps.
-fn contact_point(side: &Side, t: &Touch, gaps: &[(f64, f64)]) -> ContactPoint {
+fn contact_point(side: &Side, t: &Touch, scratch: &Scratch) -> ContactPoint {
     let i = t.wheel_segment;
     let lerp = |v: &[f64]| v[i] + t.wheel_t * (v[i + 1] - v[i]);
     let j = t.rail_segment;
     let rail_slope =
         (side.rail_z[j + 1] - side.rail_z[j]) / (side.rail_eta[j + 1] - side.rail_eta[j]);
-    let two_point = second_contact(gaps, t.eta).is_some_and(|g| g - t.gap <= TWO_POINT_CLEARANCE);
+    let two_point =
+        second_contact(side, scratch, t.eta).is_some_and(|g| g - t.gap <= TWO_POINT_CLEARANCE);
     let contact_angle = rail_slope.atan();
     let wheel_lateral = lerp(&side.wheel_own);
     ContactPoint {
@@ -472,26 +619,47 @@ fn contact_point(side: &Side, t: &Touch, gaps: &[(f64, f64)]) -> ContactPoint {
         wheel_lateral,
         rail_lateral: side.rail_own[j] + t.rail_t * (side.rail_own[j + 1] - side.rail_own[j]),
         two_point,
-        flange: two_point
-            || contact_angle >= FLANGE_CONTACT_ANGLE
-            || wheel_lateral <= side.flange_flank,
+        flange: contact_angle >= FLANGE_CONTACT_ANGLE || wheel_lateral <= side.flange_flank,
     }
 }
 
 /// Reusable buffers of one side's gap evaluation.
 #[derive(Debug, Default)]
 struct Scratch {
-    /// Transformed wheel points in the window: η [m].
-    eta: Vec<f64>,
-    /// Their heights z [m].
-    z: Vec<f64>,
-    /// The local minima (η, gap) of the wheel-vertex gaps of the last evaluation [m].
-    gaps: Vec<(f64, f64)>,
+    /// The gap at each wheel point searched [m] (indexed like the wheel profile; other entries
+    /// are stale).
+    gap: Vec<f64>,
+    /// The first wheel point of the last evaluation's window.
+    first: usize,
+    /// The wheel points over the rail: indices [i0, i1).
+    in_rail: (usize, usize),
+    /// The blocks of the search: (lower bound of the gap [m], pass 1 or 2, first and end index,
+    /// the other profile's segment at the first point).
+    blocks: Vec<(f64, u8, usize, usize, usize)>,
+    /// Whether each block of pass 1 (wheel points) was searched.
+    searched: Vec<bool>,
+    /// The pose of the last evaluation: (s, y [m], sin ψ, cos ψ).
+    eta_of_contact: (f64, f64, f64, f64),
 }
 
+/// Points per block of the branch-and-bound contact search.
+const BLOCK: usize = 32;
+
 /// The smallest vertical gap between the wheel of `side` (sign `s`) at pose (y, φ) and its rail;
-/// `None` if the profiles do not overlap laterally. The local minima of the gaps are left in
-/// `scratch.gaps` for the two-point check.
+/// `None` if the profiles do not overlap laterally. The gaps at the wheel vertices that the
+/// two-point check can use are left in `scratch`.
+///
+/// The minimum of the difference of two polylines lies at a vertex of one of them, so two passes
+/// are searched: wheel vertices against the rail segment under each, rail vertices against the
+/// wheel segment over each. Both are split into blocks of [`BLOCK`] points with a lower bound of
+/// the gap in each (the block's lowest wheel point against the highest rail point under its
+/// span, from range-minimum tables, in O(1)); the block of the smallest bound is searched first
+/// and then only the blocks whose bound is within [`TWO_POINT_CLEARANCE`] of the best gap found.
+/// The result — the minimum, where it is, and every gap the two-point check can use — is that
+/// of the exhaustive search, at a fraction of its cost (the rotated wheel points are computed
+/// only in the blocks searched). Equal gaps go to the lower index, as in the exhaustive search,
+/// hence the exact float comparison.
+#[allow(clippy::float_cmp)]
 fn touch(
     side: &Side,
     s: f64,
@@ -504,6 +672,9 @@ fn touch(
     let (we, wz) = (&side.wheel_eta, &side.wheel_zeta);
     let (re, rz) = (&side.rail_eta, &side.rail_z);
     let n = we.len();
+    // The wheel point k at this pose (η, z).
+    let eta = |k: usize| s * y + we[k] * cos - wz[k] * sin;
+    let z = |k: usize| we[k] * sin + wz[k] * cos;
     // The η range searched: the rail, or its part inside the window.
     let (rail_first, rail_last) = match window {
         None => (re[0], re[re.len() - 1]),
@@ -512,8 +683,8 @@ fn touch(
     if rail_first >= rail_last {
         return None;
     }
-    // Window of wheel points that can lie over the rail: the rotation moves a point laterally by
-    // at most |sin ψ|·max|ζ| + (1 − cos ψ)·max|η|.
+    // Wheel points that can lie over the rail: the rotation moves a point laterally by at most
+    // |sin ψ|·max|ζ| + (1 − cos ψ)·max|η|.
     let margin = sin.abs() * side.max_zeta + (1.0 - cos) * side.max_eta + 1e-3;
     let first = we
         .partition_point(|&e| e < rail_first - margin - s * y)
@@ -522,82 +693,191 @@ fn touch(
     if last < first + 2 {
         return None;
     }
-    scratch.eta.clear();
-    scratch.z.clear();
-    scratch.gaps.clear();
-    for k in first..last {
-        scratch.eta.push(s * y + we[k] * cos - wz[k] * sin);
-        scratch.z.push(we[k] * sin + wz[k] * cos);
+    // Pass 1 domain: wheel points over [rail_first, rail_last], [i0, i1) (η increases with k).
+    let over = |bound: f64, strict: bool| {
+        let (mut lo, mut hi) = (first, last);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            let e = eta(mid);
+            if e < bound || (!strict && e <= bound) {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    };
+    let (i0, i1) = (over(rail_first, true), over(rail_last, false));
+    let last_segment = re.len() - 2;
+    let j_floor = side.rail_buckets.locate(re, rail_first).min(last_segment);
+    let segment = |e: f64| side.rail_buckets.locate(re, e).clamp(j_floor, last_segment);
+    // Pass 2 domain: rail vertices over the wheel points [first, last) and inside the range.
+    let (eta_first, eta_last) = (eta(first), eta(last - 1));
+    let start = re.partition_point(|&r| r < rail_first.max(eta_first));
+    let end = re.partition_point(|&r| r <= rail_last.min(eta_last));
+    // The wheel segment under η: from the buckets of the unrotated wheel (η_w ≈ (η − s·y)/cos ψ,
+    // off by |ζ·sin ψ| < a point spacing or two), then stepped on the rotated points.
+    let wheel_segment = |e: f64| {
+        let mut k = side
+            .wheel_buckets
+            .locate(we, (e - s * y) / cos)
+            .clamp(first, last - 2);
+        while k + 2 < last && eta(k + 1) < e {
+            k += 1;
+        }
+        while k > first && eta(k) >= e {
+            k -= 1;
+        }
+        k
+    };
+    scratch.first = first;
+    scratch.in_rail = (i0, i1);
+    scratch.gap.resize(n, f64::INFINITY);
+    // Lower bounds: (bound, pass, first index, end index, the other profile's segment at the
+    // first point). z_k = η_w·sin ψ + ζ·cos ψ ≥ cos ψ·min ζ + the smaller end of η_w·sin ψ.
+    scratch.blocks.clear();
+    let lowest_wheel =
+        |a: usize, b: usize| cos * side.wheel_zeta_min.min(a, b) + (we[a] * sin).min(we[b] * sin);
+    // A block's span ends where the next one starts: the segment under the next block's first
+    // point bounds the last one's (one segment more than needed at most, a valid bound).
+    let mut a = i0;
+    let mut ja = if a < i1 { segment(eta(a)) } else { 0 };
+    while a < i1 {
+        let b = (a + BLOCK).min(i1);
+        let jb = if b < i1 {
+            segment(eta(b))
+        } else {
+            segment(eta(b - 1))
+        };
+        let bound =
+            lowest_wheel(a, b - 1) + side.rail_z_max.min(ja, (jb + 1).min(last_segment + 1));
+        scratch.blocks.push((bound, 1, a, b, ja));
+        (a, ja) = (b, jb);
     }
-    let (eta, z) = (&scratch.eta, &scratch.z);
-    let m = eta.len();
-    let rs_slope = &side.rail_slope;
-    // Best candidate: (gap, wheel segment, wheel t, rail segment, rail t, at a wheel vertex).
-    let mut best = (f64::INFINITY, 0_usize, 0.0_f64, 0_usize, 0.0_f64, true);
-    // Wheel vertices against the rail segment under each (two predictable loops instead of one
-    // merge); local minima of this sequence are kept for the two-point check.
-    let mut j = re
-        .partition_point(|&r| r < rail_first)
-        .saturating_sub(1)
-        .min(re.len() - 2);
-    let (mut before, mut previous) = (f64::INFINITY, f64::INFINITY);
-    for i in 0..m {
-        let e = eta[i];
-        if e < rail_first {
-            continue;
-        }
-        if e > rail_last {
-            break;
-        }
-        while re[j + 1] < e {
-            j += 1;
-        }
-        let gap = z[i] - (rz[j] + rs_slope[j] * (e - re[j]));
-        if previous <= before && previous < gap && i > 0 {
-            scratch.gaps.push((eta[i - 1], previous));
-        }
-        before = previous;
-        previous = gap;
-        if gap < best.0 {
-            let (segment, wt) = if i + 1 < m { (i, 0.0) } else { (i - 1, 1.0) };
-            best = (gap, segment, wt, j, (e - re[j]) / (re[j + 1] - re[j]), true);
+    let wheel_blocks = scratch.blocks.len();
+    let mut a = start;
+    let mut ka = if a < end { wheel_segment(re[a]) } else { 0 };
+    while a < end {
+        let b = (a + BLOCK).min(end);
+        let kb = if b < end {
+            wheel_segment(re[b])
+        } else {
+            wheel_segment(re[b - 1])
+        };
+        let bound = lowest_wheel(ka, (kb + 1).min(last - 1)) + side.rail_z_max.min(a, b - 1);
+        scratch.blocks.push((bound, 2, a, b, ka));
+        (a, ka) = (b, kb);
+    }
+    let (mut order, mut smallest) = (usize::MAX, f64::INFINITY);
+    for (k, block) in scratch.blocks.iter().enumerate() {
+        if block.0 < smallest {
+            (order, smallest) = (k, block.0);
         }
     }
-    // Rail vertices against the wheel segment over each.
-    let mut i = 0_usize;
-    let start = re.partition_point(|&r| r < rail_first);
-    for (jj, (&e, &r)) in re.iter().zip(rz).enumerate().skip(start) {
-        if e < eta[0] {
-            continue;
+    if order == usize::MAX {
+        return None;
+    }
+    scratch.searched.clear();
+    scratch.searched.resize(wheel_blocks, false);
+    // Best of each pass: (gap, index, other profile's segment).
+    let mut best = [(f64::INFINITY, usize::MAX, 0_usize); 2];
+    let search = |k: usize, scratch: &mut Scratch, best: &mut [(f64, usize, usize); 2]| {
+        let (_, pass, a, b, other) = scratch.blocks[k];
+        // Pointers move by conditional increments (the other profile is about twice as dense or
+        // half as dense), then by a loop that is almost never entered: a data-dependent loop
+        // would mispredict on every point.
+        if pass == 1 {
+            scratch.searched[k] = true;
+            let (sy, slope) = (s * y, &side.rail_slope);
+            let mut j = other;
+            let mut found = best[0];
+            let gaps = &mut scratch.gap[a..b];
+            for (offset, ((&w_eta, &w_zeta), g)) in
+                we[a..b].iter().zip(&wz[a..b]).zip(gaps).enumerate()
+            {
+                let e = sy + w_eta * cos - w_zeta * sin;
+                j += usize::from(j < last_segment && re[j + 1] < e);
+                j += usize::from(j < last_segment && re[j + 1] < e);
+                while j < last_segment && re[j + 1] < e {
+                    j += 1;
+                }
+                let gap = (w_eta * sin + w_zeta * cos) - (rz[j] + slope[j] * (e - re[j]));
+                *g = gap;
+                let i = a + offset;
+                if gap < found.0 || (gap == found.0 && i < found.1) {
+                    found = (gap, i, j);
+                }
+            }
+            best[0] = found;
+        } else {
+            let mut i = other;
+            let (mut e0, mut z0) = (eta(i), z(i));
+            let (mut e1, mut z1) = (eta(i + 1), z(i + 1));
+            let mut rate = (z1 - z0) / (e1 - e0);
+            let mut found = best[1];
+            for (jj, (&e, &r)) in re[a..b].iter().zip(&rz[a..b]).enumerate() {
+                if i + 2 < last && e1 < e {
+                    i += 1;
+                    (e0, z0) = (e1, z1);
+                    (e1, z1) = (eta(i + 1), z(i + 1));
+                    while i + 2 < last && e1 < e {
+                        i += 1;
+                        (e0, z0) = (e1, z1);
+                        (e1, z1) = (eta(i + 1), z(i + 1));
+                    }
+                    rate = (z1 - z0) / (e1 - e0);
+                }
+                let gap = z0 + rate * (e - e0) - r;
+                let jj = a + jj;
+                if gap < found.0 || (gap == found.0 && jj < found.1) {
+                    found = (gap, jj, i);
+                }
+            }
+            best[1] = found;
         }
-        if e > eta[m - 1] || e > rail_last {
-            break;
+    };
+    search(order, scratch, &mut best);
+    for k in 0..scratch.blocks.len() {
+        let cut = best[0].0.min(best[1].0) + TWO_POINT_CLEARANCE;
+        if k != order && scratch.blocks[k].0 <= cut {
+            search(k, scratch, &mut best);
         }
-        while eta[i + 1] < e {
-            i += 1;
-        }
-        let t = (e - eta[i]) / (eta[i + 1] - eta[i]);
-        let gap = z[i] + t * (z[i + 1] - z[i]) - r;
-        if gap < best.0 {
+    }
+    let [wheel_best, rail_best] = best;
+    // As the exhaustive search: a wheel vertex unless a rail vertex is strictly lower.
+    let (gap, k, wt, rs, rt, at_wheel_vertex) =
+        if wheel_best.1 != usize::MAX && wheel_best.0 <= rail_best.0 {
+            let (gap, i, j) = wheel_best;
+            let (segment, wt) = if i + 1 < last { (i, 0.0) } else { (i - 1, 1.0) };
+            (
+                gap,
+                segment,
+                wt,
+                j,
+                (eta(i) - re[j]) / (re[j + 1] - re[j]),
+                true,
+            )
+        } else if rail_best.1 != usize::MAX {
+            let (gap, jj, i) = rail_best;
+            let t = (re[jj] - eta(i)) / (eta(i + 1) - eta(i));
             let (segment, rt) = if jj + 1 < re.len() {
                 (jj, 0.0)
             } else {
                 (jj - 1, 1.0)
             };
-            best = (gap, i, t, segment, rt, false);
-        }
-    }
-    if !best.0.is_finite() {
+            (gap, i, t, segment, rt, false)
+        } else {
+            return None;
+        };
+    if !gap.is_finite() {
         return None;
     }
-    let (gap, ws, wt, rs, rt, at_wheel_vertex) = best;
-    let k = first + ws;
     // ∂(η, z)/∂φ of the wheel point (∂ψ/∂φ = s), interpolated on its segment.
     let lerp = |a: f64, b: f64| a + wt * (b - a);
     let deta = |k: usize| s * (-we[k] * sin - wz[k] * cos);
     let dz = |k: usize| s * (we[k] * cos - wz[k] * sin);
     let rail_slope = (rz[rs + 1] - rz[rs]) / (re[rs + 1] - re[rs]);
-    let wheel_slope = (z[ws + 1] - z[ws]) / (eta[ws + 1] - eta[ws]);
+    let wheel_slope = (z(k + 1) - z(k)) / (eta(k + 1) - eta(k));
     // At a wheel vertex the point is fixed on the wheel and slides on the rail; at a rail vertex
     // the wheel point under it slides along the wheel segment.
     let slope = if at_wheel_vertex {
@@ -606,9 +886,10 @@ fn touch(
         wheel_slope
     };
     let slope_roll = lerp(dz(k), dz(k + 1)) - slope * lerp(deta(k), deta(k + 1));
+    scratch.eta_of_contact = (s, y, sin, cos);
     Some(Touch {
         gap,
-        eta: lerp(eta[ws], eta[ws + 1]),
+        eta: lerp(eta(k), eta(k + 1)),
         wheel_segment: k,
         wheel_t: wt,
         rail_segment: rs,
@@ -617,14 +898,66 @@ fn touch(
     })
 }
 
-/// The smallest gap of a second contact: a local minimum of the gaps at the wheel vertices
-/// (`gaps` holds only local minima) more than [`TWO_POINT_SEPARATION`] from the first contact at
-/// `eta0`.
-fn second_contact(gaps: &[(f64, f64)], eta0: f64) -> Option<f64> {
-    gaps.iter()
-        .filter(|g| (g.0 - eta0).abs() > TWO_POINT_SEPARATION)
-        .map(|g| g.1)
-        .min_by(f64::total_cmp)
+/// The smallest gap of a second contact: a local minimum of the gaps at the wheel vertices over
+/// the rail (the last evaluation's, in `scratch`) more than [`TWO_POINT_SEPARATION`] from the
+/// first contact at `eta0`. Only the searched blocks hold gaps: any gap within
+/// [`TWO_POINT_CLEARANCE`] of the minimum lies in one, and an unsearched neighbour is higher than
+/// that, so it counts as infinite.
+fn second_contact(side: &Side, scratch: &Scratch, eta0: f64) -> Option<f64> {
+    let (i0, i1) = scratch.in_rail;
+    let (s, y, sin, cos) = scratch.eta_of_contact;
+    let (we, wz) = (&side.wheel_eta, &side.wheel_zeta);
+    let eta = |i: usize| s * y + we[i] * cos - wz[i] * sin;
+    let searched = |i: usize| {
+        i >= i0 && i < i1 && scratch.searched.get((i - i0) / BLOCK).copied() == Some(true)
+    };
+    let gap = |i: usize| {
+        if searched(i) {
+            scratch.gap[i]
+        } else {
+            f64::INFINITY
+        }
+    };
+    // The points within the separation of the contact: [near_a, near_b) (η increases with i).
+    let first_beyond = |bound: f64| {
+        let (mut lo, mut hi) = (i0, i1);
+        while lo < hi {
+            let mid = lo + (hi - lo) / 2;
+            if eta(mid) <= bound {
+                lo = mid + 1;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    };
+    let near_a = first_beyond(eta0 - TWO_POINT_SEPARATION - 1e-12);
+    let near_b = first_beyond(eta0 + TWO_POINT_SEPARATION);
+    let mut best: Option<f64> = None;
+    for (block, _) in scratch.searched.iter().enumerate().filter(|(_, s)| **s) {
+        let a = i0 + block * BLOCK;
+        let b = (a + BLOCK).min(i1 - 1);
+        // A local minimum of the sequence of gaps over the rail; its first point counts when it
+        // is below the second, its last never (it has no successor).
+        for i in (a..b).filter(|&i| i < near_a || i >= near_b) {
+            let g = scratch.gap[i];
+            let below_previous =
+                i == i0 || (i > a && g <= scratch.gap[i - 1]) || (i == a && g <= gap(i - 1));
+            let below_next = if i + 1 < a + BLOCK {
+                g < scratch.gap[i + 1]
+            } else {
+                g < gap(i + 1)
+            };
+            if below_previous
+                && below_next
+                && (eta(i) - eta0).abs() > TWO_POINT_SEPARATION
+                && best.is_none_or(|b| g < b)
+            {
+                best = Some(g);
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]
@@ -666,6 +999,98 @@ mod tests {
             right_radius: 0.46,
         })
         .expect("valid track")
+    }
+
+    /// The exhaustive search the branch-and-bound [`touch`] must equal: every wheel vertex
+    /// against the rail segment under it and every rail vertex against the wheel segment over it,
+    /// at one pose; returns the smallest gap, its η and the smallest local-minimum gap of the
+    /// wheel vertices more than [`TWO_POINT_SEPARATION`] from it.
+    fn exhaustive(side: &Side, s: f64, y: f64, phi: f64) -> (f64, f64, Option<f64>) {
+        let (sin, cos) = (s * phi).sin_cos();
+        let eta: Vec<f64> = (0..side.wheel_eta.len())
+            .map(|k| s * y + side.wheel_eta[k] * cos - side.wheel_zeta[k] * sin)
+            .collect();
+        let z: Vec<f64> = (0..side.wheel_eta.len())
+            .map(|k| side.wheel_eta[k] * sin + side.wheel_zeta[k] * cos)
+            .collect();
+        let (re, rz) = (&side.rail_eta, &side.rail_z);
+        let interpolate = |xs: &[f64], ys: &[f64], x: f64| {
+            let i = xs.partition_point(|&v| v < x).clamp(1, xs.len() - 1);
+            ys[i - 1] + (ys[i] - ys[i - 1]) * (x - xs[i - 1]) / (xs[i] - xs[i - 1])
+        };
+        let over: Vec<(f64, f64)> = eta
+            .iter()
+            .zip(&z)
+            .filter(|(e, _)| **e >= re[0] && **e <= re[re.len() - 1])
+            .map(|(&e, &zz)| (e, zz - interpolate(re, rz, e)))
+            .collect();
+        let mut best =
+            over.iter().copied().fold(
+                (f64::INFINITY, 0.0),
+                |b, g| if g.1 < b.0 { (g.1, g.0) } else { b },
+            );
+        for (&e, &r) in re.iter().zip(rz) {
+            if e >= eta[0] && e <= eta[eta.len() - 1] {
+                let g = interpolate(&eta, &z, e) - r;
+                if g < best.0 {
+                    best = (g, e);
+                }
+            }
+        }
+        let second = (0..over.len().saturating_sub(1))
+            .filter(|&i| (i == 0 || over[i].1 <= over[i - 1].1) && over[i].1 < over[i + 1].1)
+            .filter(|&i| (over[i].0 - best.1).abs() > TWO_POINT_SEPARATION)
+            .map(|i| over[i].1)
+            .min_by(f64::total_cmp);
+        (best.0, best.1, second)
+    }
+
+    /// Rounding of the two ways of interpolating a segment [m].
+    const INTERPOLATION_ROUNDING: f64 = 1e-15;
+
+    #[test]
+    fn branch_and_bound_equals_the_exhaustive_search() {
+        let w = s1002_wheel().unwrap();
+        let r = rail_head(RailHead::R60E1, Inclination::OneIn(40.0)).unwrap();
+        let cone = cone_wheel(0.05);
+        // EN 15302 wheel B on rail A jumps from the tread to the flange root near y = 2.9 mm,
+        // through a two-point contact.
+        let file = |name: &str| {
+            let path = format!(
+                "{}/../../fixtures/en15302/{name}",
+                env!("CARGO_MANIFEST_DIR")
+            );
+            Profile::from_mm_text(&std::fs::read_to_string(path).unwrap()).unwrap()
+        };
+        let b = WheelProfile::new(file("RUIC519B.dat")).unwrap();
+        let rail_a = RailProfile::in_track_frame(file("SUIC519A.dat")).unwrap();
+        let tracks = [track(&w, &r), track(&cone, &r), track(&b, &rail_a)];
+        let mut scratch = Scratch::default();
+        let mut second_contacts = 0;
+        for t in &tracks {
+            for (side, s) in [(&t.left, 1.0), (&t.right, -1.0)] {
+                for k in -160..=160 {
+                    let y = f64::from(k) * 5e-5 + 1.3e-7;
+                    for phi in [0.0, 4e-4, -1.1e-3, 3e-3] {
+                        let got = touch(side, s, y, phi, None, &mut scratch).expect("contact");
+                        let (gap, eta, second) = exhaustive(side, s, y, phi);
+                        assert!(
+                            (got.gap - gap).abs() <= INTERPOLATION_ROUNDING,
+                            "y {y} φ {phi}: {} vs {gap}",
+                            got.gap
+                        );
+                        assert!((got.eta - eta).abs() <= 1e-9, "y {y} φ {phi}");
+                        let mine = second_contact(side, &scratch, got.eta)
+                            .filter(|g| g - got.gap <= TWO_POINT_CLEARANCE);
+                        let theirs = second.filter(|g| g - gap <= TWO_POINT_CLEARANCE);
+                        assert_eq!(mine.is_some(), theirs.is_some(), "y {y} φ {phi}");
+                        second_contacts += usize::from(mine.is_some());
+                    }
+                }
+            }
+        }
+        // The poses include two-point contacts, so the check above is not vacuous.
+        assert!(second_contacts > 0);
     }
 
     #[test]

@@ -14,6 +14,13 @@
 //! EN 15302 rail A, whose inclined head rises 0.49 mm above z = 0 while its gauge point is at
 //! z = −14 mm).
 //!
+//! # Scaled rigs and rollers
+//! A geometrically similar model (a 1/5 roller rig) scales every length by φ_l (DLR paper):
+//! [`WheelProfile::scaled`] and [`RailProfile::scaled`] turn full-size profiles into the model's,
+//! reference dimensions included (taping line φ_l·70 mm, gauge point φ_l·14 mm deep); measured
+//! model profiles are read with [`WheelProfile::with_length_scale`] and, for a rig's roller, whose
+//! transverse head profile plays the rail's part, [`RailProfile::roller`].
+//!
 //! # Inclination
 //! Rails are inclined towards the track centre (1:20, 1:40): the head turns by α = atan(1/n)
 //! about the profile origin so that its normal leans inwards, i.e. (y, z) → (y·cos α − z·sin α,
@@ -140,6 +147,18 @@ impl Profile {
         Self::new(lateral, height)
     }
 
+    /// The profile at length scale `factor` φ_l: both coordinates multiplied by φ_l.
+    ///
+    /// # Errors
+    /// [`ContactError::InvalidGeometry`] for φ_l not finite and > 0.
+    pub fn scaled(&self, factor: f64) -> Result<Self> {
+        check_scale(factor)?;
+        Self::new(
+            self.lateral.iter().map(|y| y * factor).collect(),
+            self.height.iter().map(|z| z * factor).collect(),
+        )
+    }
+
     /// Lateral coordinates y [m], strictly increasing.
     pub fn lateral(&self) -> &[f64] {
         &self.lateral
@@ -240,6 +259,8 @@ impl Inclination {
 pub struct WheelProfile {
     profile: Profile,
     taping_height: f64,
+    /// Length scale φ_l [-] of the reference dimensions (1 full size).
+    length_scale: f64,
 }
 
 impl WheelProfile {
@@ -250,7 +271,18 @@ impl WheelProfile {
     /// [`ContactError::InvalidGeometry`] if the profile does not reach the taping line;
     /// [`ContactError::NoFlange`] if it has no flange.
     pub fn new(profile: Profile) -> Result<Self> {
-        let taping = profile.lateral[0] + TAPING_LINE_FROM_FLANGE_BACK;
+        Self::with_length_scale(profile, 1.0)
+    }
+
+    /// A wheel of a geometrically similar model (a scaled roller rig's wheel, φ_l = 1/5 for the
+    /// Iwnicki–Wickens rig): its taping line lies φ_l·70 mm from the flange back and its flange
+    /// is at least φ_l·[`MIN_FLANGE_HEIGHT`] deep (DLR paper: lengths scale by φ_l).
+    ///
+    /// # Errors
+    /// As [`WheelProfile::new`]; [`ContactError::InvalidGeometry`] for φ_l not finite and > 0.
+    pub fn with_length_scale(profile: Profile, length_scale: f64) -> Result<Self> {
+        check_scale(length_scale)?;
+        let taping = profile.lateral[0] + length_scale * TAPING_LINE_FROM_FLANGE_BACK;
         let Some(taping_height) = profile.height_at(taping) else {
             return Err(ContactError::InvalidGeometry {
                 name: "wheel profile width from the flange back [m]",
@@ -260,16 +292,43 @@ impl WheelProfile {
         };
         let lowest = profile.height.iter().copied().fold(f64::INFINITY, f64::min);
         let depth = taping_height - lowest;
-        if depth < MIN_FLANGE_HEIGHT {
+        if depth < length_scale * MIN_FLANGE_HEIGHT {
             return Err(ContactError::NoFlange {
                 depth,
-                needed: MIN_FLANGE_HEIGHT,
+                needed: length_scale * MIN_FLANGE_HEIGHT,
             });
         }
         Ok(Self {
             profile,
             taping_height,
+            length_scale,
         })
+    }
+
+    /// The same wheel at length scale `factor` φ_l: every point and every reference dimension
+    /// multiplied by φ_l (the model of a geometrically similar rig).
+    ///
+    /// # Errors
+    /// [`ContactError::InvalidGeometry`] for φ_l not finite and > 0.
+    ///
+    /// # Examples
+    /// A 1/5 scale S1002 keeps its 70° flange.
+    /// ```
+    /// use raildyn_contact::profile::s1002_wheel;
+    ///
+    /// let model = s1002_wheel()?.scaled(0.2)?;
+    /// assert!((model.flange_angle().to_degrees() - 70.0).abs() < 0.01);
+    /// assert!((model.length_scale() - 0.2).abs() < 1e-15);
+    /// # Ok::<(), raildyn_contact::ContactError>(())
+    /// ```
+    pub fn scaled(&self, factor: f64) -> Result<Self> {
+        check_scale(factor)?;
+        Self::with_length_scale(self.profile.scaled(factor)?, self.length_scale * factor)
+    }
+
+    /// Length scale φ_l [-] of the reference dimensions (1 for a full-size wheel).
+    pub fn length_scale(&self) -> f64 {
+        self.length_scale
     }
 
     /// The points.
@@ -318,7 +377,7 @@ impl WheelProfile {
                 |best, (i, &v)| if v < best.1 { (i, v) } else { best },
             )
             .0;
-        let taping = y[0] + TAPING_LINE_FROM_FLANGE_BACK;
+        let taping = y[0] + self.length_scale * TAPING_LINE_FROM_FLANGE_BACK;
         let mut steepest = (0.0_f64, y[tip]);
         for i in tip + 1..y.len() {
             if y[i - 1] >= taping {
@@ -339,6 +398,8 @@ pub struct RailProfile {
     profile: Profile,
     top: f64,
     gauge_point: f64,
+    /// Length scale φ_l [-] of the reference dimensions (1 full size).
+    length_scale: f64,
 }
 
 impl RailProfile {
@@ -353,7 +414,7 @@ impl RailProfile {
             .iter()
             .copied()
             .fold(f64::NEG_INFINITY, f64::max);
-        Self::with_running_surface(profile, top)
+        Self::with_running_surface(profile, top, 1.0)
     }
 
     /// A rail whose file is already in the track frame with its running surface at z = 0 (the
@@ -363,12 +424,53 @@ impl RailProfile {
     /// # Errors
     /// As [`RailProfile::new`].
     pub fn in_track_frame(profile: Profile) -> Result<Self> {
-        Self::with_running_surface(profile, 0.0)
+        Self::with_running_surface(profile, 0.0, 1.0)
     }
 
-    /// The gauge point 14 mm below the running surface at height `running_surface` z [m], on the
-    /// gauge side of the highest point.
-    fn with_running_surface(profile: Profile, running_surface: f64) -> Result<Self> {
+    /// A roller of a scaled roller rig (or a rail of a scaled track): its transverse head
+    /// profile as mounted, the running surface at its highest point and the gauge point
+    /// φ_l·14 mm below it (lengths scale by φ_l, DLR paper). The roller's radius in the rolling
+    /// direction does not enter the rigid transverse geometry; it enters the Hertz contact
+    /// through [`crate::hertz::ContactRadii::roller_radius`].
+    ///
+    /// # Errors
+    /// As [`RailProfile::new`]; [`ContactError::InvalidGeometry`] for φ_l not finite and > 0.
+    pub fn roller(profile: Profile, length_scale: f64) -> Result<Self> {
+        check_scale(length_scale)?;
+        let top = profile
+            .height
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max);
+        Self::with_running_surface(profile, top, length_scale)
+    }
+
+    /// The same rail at length scale `factor` φ_l: points, running surface and gauge-point
+    /// depth multiplied by φ_l (a full-size head made into its model).
+    ///
+    /// # Errors
+    /// [`ContactError::InvalidGeometry`] for φ_l not finite and > 0.
+    pub fn scaled(&self, factor: f64) -> Result<Self> {
+        check_scale(factor)?;
+        Self::with_running_surface(
+            self.profile.scaled(factor)?,
+            self.top * factor,
+            self.length_scale * factor,
+        )
+    }
+
+    /// Length scale φ_l [-] of the reference dimensions (1 for a full-size rail).
+    pub fn length_scale(&self) -> f64 {
+        self.length_scale
+    }
+
+    /// The gauge point φ_l·14 mm below the running surface at height `running_surface` z [m], on
+    /// the gauge side of the highest point.
+    fn with_running_surface(
+        profile: Profile,
+        running_surface: f64,
+        length_scale: f64,
+    ) -> Result<Self> {
         let (y, z) = (&profile.lateral, &profile.height);
         let crown = z
             .iter()
@@ -378,7 +480,7 @@ impl RailProfile {
             })
             .0;
         let top = running_surface;
-        let level = top - GAUGE_POINT_DEPTH;
+        let level = top - length_scale * GAUGE_POINT_DEPTH;
         let mut gauge_point = None;
         for i in (1..=crown).rev() {
             if z[i - 1] <= level {
@@ -390,7 +492,7 @@ impl RailProfile {
         let Some(gauge_point) = gauge_point else {
             return Err(ContactError::InvalidGeometry {
                 name: "rail gauge-side depth below the top [m]",
-                expected: ">= 0.014 (the gauge point must lie on the profile)",
+                expected: ">= 14 mm × the length scale (the gauge point must lie on the profile)",
                 value: top - z[0],
             });
         };
@@ -398,6 +500,7 @@ impl RailProfile {
             profile,
             top,
             gauge_point,
+            length_scale,
         })
     }
 
@@ -415,6 +518,19 @@ impl RailProfile {
     /// Lateral coordinate of the gauge point [m].
     pub fn gauge_point(&self) -> f64 {
         self.gauge_point
+    }
+}
+
+/// A length scale φ_l must be finite and > 0.
+fn check_scale(length_scale: f64) -> Result<()> {
+    if length_scale.is_finite() && length_scale > 0.0 {
+        Ok(())
+    } else {
+        Err(ContactError::InvalidGeometry {
+            name: "length scale φ_l [-]",
+            expected: "finite and > 0",
+            value: length_scale,
+        })
     }
 }
 

@@ -186,6 +186,56 @@ fn conicity_on_en15302_profiles() {
             .as_f64()
             .is_some_and(|f| f > 5.0 && f < 7.5)
     );
+    assert_eq!(v["roll"], "neglected");
+}
+
+/// EN 15302 case E2 (wheel B): the roll conventions, the printed millimetres, the plot and a bad
+/// `--roll`. With the roll neglected (the default, the standard's convention) flange contact
+/// begins at ŷ ≈ 6.7 mm — not at the tread-to-root jump near 2.9 mm, a two-point contact that is
+/// not flange contact — and with the rigid wheelset's roll solved ≈ 0.3 mm earlier (r₀·φ).
+#[test]
+fn conicity_roll_models_plot_and_units() {
+    let wheel = fixture("en15302/RUIC519B.dat");
+    let rail = fixture("en15302/SUIC519A.dat");
+    let dir = std::env::temp_dir().join(format!("raildyn-cli-roll-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let svg = dir.join("e2.svg");
+    let base = [
+        "conicity",
+        "--wheel",
+        wheel.to_str().expect("utf-8"),
+        "--rail",
+        rail.to_str().expect("utf-8"),
+        "--inclination",
+        "none",
+        "--amplitudes-mm",
+        "2.35,3,6.5",
+        "--json",
+    ];
+    let mut with_plot = base.to_vec();
+    with_plot.extend(["--plot", svg.to_str().expect("utf-8")]);
+    let neglected = json(&with_plot);
+    let mut solved_args = base.to_vec();
+    solved_args.extend(["--roll", "solved"]);
+    let solved = json(&solved_args);
+    // The user's millimetres come back as given.
+    assert_eq!(neglected["points"][0]["amplitude_mm"].as_f64(), Some(2.35));
+    let (fn_, fs) = (
+        number(&neglected, "flange_contact_mm"),
+        number(&solved, "flange_contact_mm"),
+    );
+    assert!((6.5..7.0).contains(&fn_), "{fn_}");
+    assert!(fs < fn_ - 0.2 && fs > fn_ - 0.6, "{fs} vs {fn_}");
+    assert_eq!(solved["roll"], "solved");
+    // E2 at 6.5 mm: the standard's 0.336 [0.286, 0.386] with the roll neglected.
+    let t = number(&neglected["points"][2], "tan_gamma_e");
+    assert!((0.286..=0.386).contains(&t), "{t}");
+    let drawing = std::fs::read_to_string(&svg).expect("plot written");
+    assert!(drawing.contains("Δr [mm]") && drawing.contains("tan γe"));
+    let mut bad = base.to_vec();
+    bad.extend(["--roll", "free"]);
+    fails_naming(&bad, "--roll");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

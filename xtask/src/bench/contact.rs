@@ -4,7 +4,7 @@
 use super::Kernel;
 use anyhow::{Context, Result};
 use raildyn::contact::conicity::{ConicityMethod, DeltaRTable, conicity_curve};
-use raildyn::contact::geometry::{WheelsetTrack, WheelsetTrackSpec};
+use raildyn::contact::geometry::{RollModel, WheelsetTrack, WheelsetTrackSpec};
 use raildyn::contact::profile::{Profile, RailProfile, WheelProfile};
 use std::hint::black_box;
 
@@ -18,8 +18,10 @@ fn profile(name: &str) -> Result<Profile> {
 }
 
 /// `contact/delta-r-1000pt`: Δr(y) over ±10 mm at 0.01 mm steps (2001 positions) for EN 15302
-/// wheel A on rail A, 1000 points each; `contact/conicity-curve`: tan γe at 1–10 mm in 0.1 mm
-/// steps (91 amplitudes, reference method) from that Δr table.
+/// wheel A on rail A, 1000 points each, roll neglected (the EN 15302 convention, the default of
+/// `raildyn conicity`); `contact/delta-r-1000pt-roll-solved`: the same with the roll solved (the
+/// rigid wheelset); `contact/conicity-curve`: tan γe at 1–10 mm in 0.1 mm steps (91 amplitudes,
+/// reference method) from the roll-solved Δr table.
 pub(super) fn kernels() -> Result<Vec<Kernel>> {
     let wheel = WheelProfile::new(profile("RUIC519A.dat")?)?;
     let rail = RailProfile::in_track_frame(profile("SUIC519A.dat")?)?;
@@ -33,6 +35,7 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
         left_radius: 0.46,
         right_radius: 0.46,
     })?;
+    let translated = track.clone().with_roll_model(RollModel::Neglected);
     // A wider table so that 10 mm amplitudes stay inside it (reference method: turning points
     // within ±2ŷ of the centre).
     let wide = DeltaRTable::from_geometry(&track.sweep(-0.012, 0.012, 2401)?)?;
@@ -41,6 +44,12 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
     Ok(vec![
         Kernel {
             name: "contact/delta-r-1000pt",
+            run: Box::new(move || {
+                black_box(translated.sweep(black_box(-0.010), 0.010, 2001).ok());
+            }),
+        },
+        Kernel {
+            name: "contact/delta-r-1000pt-roll-solved",
             run: Box::new(move || {
                 black_box(track.sweep(black_box(-0.010), 0.010, 2001).ok());
             }),

@@ -4,8 +4,8 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
-use raildyn::contact::conicity::{ConicityMethod, DeltaRTable, conicity_curve};
-use raildyn::contact::geometry::{WheelsetTrack, WheelsetTrackSpec};
+use raildyn::contact::conicity::{ConicityCurve, ConicityMethod, DeltaRTable, conicity_curve};
+use raildyn::contact::geometry::{RollModel, WheelsetTrack, WheelsetTrackSpec};
 use raildyn::contact::profile::{
     Inclination, Profile, RailHead, RailProfile, WheelProfile, rail_head, s1002_wheel,
 };
@@ -56,6 +56,10 @@ pub(crate) struct ConicityArgs {
     /// Wheel diameters at the taping line [mm]: one value, or left,right (e.g. 920,918).
     #[arg(long, value_name = "MM[,MM]", default_value = "920")]
     wheel_diameters_mm: String,
+    /// Wheelset roll in the contact search: `neglected` (translation only, the convention of the
+    /// EN 15302 reference Δr functions) or `solved` (rigid wheelset rolling about its axle centre).
+    #[arg(long, value_name = "neglected|solved", default_value = "neglected")]
+    roll: String,
     /// Amplitudes [mm]: start:stop:step (inclusive) or a comma list.
     #[arg(long, value_name = "LIST|A:B:STEP", default_value = "1:7:0.5")]
     amplitudes_mm: String,
@@ -65,6 +69,9 @@ pub(crate) struct ConicityArgs {
     /// A Δr(y) table (CSV, header `y_mm,delta_r_mm`) instead of the profiles.
     #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["wheel", "right_wheel", "rail", "inclination"])]
     rdf: Option<PathBuf>,
+    /// Draw Δr(y) and tan γe(ŷ) side by side in this SVG file.
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
     /// Print JSON instead of a table.
     #[arg(long)]
     json: bool,
@@ -101,6 +108,12 @@ fn number(text: &str, option: &str) -> Result<f64> {
     text.trim()
         .parse::<f64>()
         .map_err(|_| anyhow!("{option}: '{text}' is not a number"))
+}
+
+/// A length [m] in millimetres, rounded to the nanometre so that the metre round trip of the
+/// user's millimetres prints as they were given (2.35, not 2.3499999999999996).
+pub(crate) fn millimetres(metres: f64) -> f64 {
+    (metres * 1e9).round() / 1e6
 }
 
 /// Amplitudes [m] from `a:b:step` or a comma list in mm.
@@ -142,6 +155,8 @@ fn table(args: &ConicityArgs, largest: f64) -> Result<DeltaRTable> {
         bail!("give --wheel, --rail and --inclination, or --rdf");
     };
     let inclination = Inclination::parse(incl).map_err(|e| anyhow!("--inclination: {e}"))?;
+    let roll = RollModel::from_name(&args.roll)
+        .ok_or_else(|| anyhow!("--roll: '{}' is not one of neglected, solved", args.roll))?;
     let left_wheel = wheel(left, "--wheel")?;
     let right_wheel = match &args.right_wheel {
         Some(r) => wheel(r, "--right-wheel")?,
@@ -171,7 +186,8 @@ fn table(args: &ConicityArgs, largest: f64) -> Result<DeltaRTable> {
         left_radius: 0.5 * dl * 1e-3,
         right_radius: 0.5 * dr * 1e-3,
     })
-    .map_err(|e| anyhow!("--gauge-mm/--flange-back-mm/--wheel-diameters-mm: {e}"))?;
+    .map_err(|e| anyhow!("--gauge-mm/--flange-back-mm/--wheel-diameters-mm: {e}"))?
+    .with_roll_model(roll);
     let half = largest + SWEEP_MARGIN;
     let count = (2.0 * half / SWEEP_STEP).round() as usize + 1;
     let points = track.sweep(-half, half, count)?;
@@ -191,18 +207,27 @@ pub(crate) fn run(args: &ConicityArgs) -> Result<String> {
     let table = table(args, largest)?;
     let curve =
         conicity_curve(&table, &amplitudes, method).map_err(|e| anyhow!("--amplitudes-mm: {e}"))?;
-    let flange_mm = curve.flange_contact_amplitude.map(|a| a * 1e3);
+    let flange_mm = curve.flange_contact_amplitude.map(millimetres);
+    if let Some(path) = &args.plot {
+        std::fs::write(path, plot(&table, &curve, largest))
+            .with_context(|| format!("--plot: cannot write {}", path.display()))?;
+    }
     if args.json {
         let points: Vec<_> = curve
             .points
             .iter()
-            .map(|p| json!({"amplitude_mm": p.amplitude * 1e3, "tan_gamma_e": p.tan_gamma_e}))
+            .map(
+                |p| json!({"amplitude_mm": millimetres(p.amplitude), "tan_gamma_e": p.tan_gamma_e}),
+            )
             .collect();
-        let out = json!({
+        let mut out = json!({
             "method": method.name(),
             "points": points,
             "flange_contact_mm": flange_mm,
         });
+        if args.rdf.is_none() {
+            out["roll"] = json!(args.roll);
+        }
         return Ok(format!("{}\n", serde_json::to_string_pretty(&out)?));
     }
     let mut text = format!(
@@ -222,4 +247,45 @@ pub(crate) fn run(args: &ConicityArgs) -> Result<String> {
         );
     }
     Ok(text)
+}
+
+/// The `--plot` document: Δr(y) over the motion's reach (left) and tan γe(ŷ) with the start of
+/// flange contact marked (right), in millimetres.
+fn plot(table: &DeltaRTable, curve: &ConicityCurve, largest: f64) -> String {
+    use super::plot::{Series, side_by_side, svg};
+    let reach = (curve.centre - 2.0 * largest, curve.centre + 2.0 * largest);
+    let delta_r: Vec<(f64, f64)> = table
+        .displacement()
+        .iter()
+        .zip(table.delta_r())
+        .filter(|(y, _)| **y >= reach.0 && **y <= reach.1)
+        .map(|(y, d)| (y * 1e3, d * 1e3))
+        .collect();
+    let conicity: Vec<(f64, f64)> = curve
+        .points
+        .iter()
+        .map(|p| (p.amplitude * 1e3, p.tan_gamma_e))
+        .collect();
+    side_by_side(
+        &svg(
+            "rolling-radius difference",
+            "y [mm]",
+            "Δr [mm]",
+            &[Series {
+                points: delta_r,
+                label: "",
+            }],
+            None,
+        ),
+        &svg(
+            &format!("equivalent conicity ({})", curve.method.name()),
+            "ŷ [mm]",
+            "tan γe [-]",
+            &[Series {
+                points: conicity,
+                label: "",
+            }],
+            curve.flange_contact_amplitude.map(|a| a * 1e3),
+        ),
+    )
 }

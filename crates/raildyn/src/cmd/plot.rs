@@ -213,3 +213,14 @@ pub(crate) fn root_locus_svgs(
     }
     Ok(())
 }
+
+/// Two plots of [`svg`] side by side in one SVG document.
+pub(crate) fn side_by_side(left: &str, right: &str) -> String {
+    let inner = |doc: &str, x: f64| doc.replacen("<svg ", &format!(r#"<svg x="{x}" y="0" "#), 1);
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{H}\">\n{}{}</svg>\n",
+        2.0 * W,
+        inner(left, 0.0),
+        inner(right, W)
+    )
+}

@@ -270,16 +270,34 @@ pub enum CaseInput {
     /// tan γe of a wheelset on track from profile files under `fixtures/` (mm `.dat`), rails used
     /// as they are in the track frame.
     ContactConicity {
-        /// Wheel profile file, relative to `fixtures/` (both wheels).
+        /// Wheel profile file, relative to `fixtures/` (the left wheel; both unless `right_wheel`).
         wheel: String,
+        /// Right wheel profile file, when it differs.
+        #[serde(default)]
+        right_wheel: Option<String>,
         /// Rail profile file, relative to `fixtures/` (both rails, already inclined).
         rail: String,
         /// Track gauge [m].
         gauge: f64,
         /// Flange-back distance [m].
         flange_back: f64,
-        /// Wheel radius r₀ [m] (both wheels).
+        /// Wheel radius r₀ [m] (the left wheel; both unless `right_wheel_radius`).
         wheel_radius: f64,
+        /// Right wheel radius r₀ [m], when it differs.
+        #[serde(default)]
+        right_wheel_radius: Option<f64>,
+        /// Roll in the contact search: `solved` (default) or `neglected`.
+        #[serde(default = "default_roll")]
+        roll: String,
+        /// Amplitude ŷ [m].
+        amplitude: f64,
+        /// The method.
+        method: String,
+    },
+    /// tan γe from a Δr(y) table file under `fixtures/` (CSV `y_mm,delta_r_mm`).
+    ContactTableConicity {
+        /// The table file, relative to `fixtures/`.
+        table: String,
         /// Amplitude ŷ [m].
         amplitude: f64,
         /// The method.
@@ -398,4 +416,9 @@ mod tests {
         let typo = one.replace("source", "sorce");
         assert!(matches!(parse(&typo), Err(ValidationError::Toml { .. })));
     }
+}
+
+/// The roll model of a conicity case without one: the library's default.
+fn default_roll() -> String {
+    "solved".to_owned()
 }

@@ -2,7 +2,7 @@
 //! S1002 flange angle, the cone identity and the EN 15302 conicity cases.
 
 use raildyn_contact::conicity::{ConicityMethod, DeltaRTable, conicity_curve};
-use raildyn_contact::geometry::{WheelsetTrack, WheelsetTrackSpec};
+use raildyn_contact::geometry::{RollModel, WheelsetTrack, WheelsetTrackSpec};
 use raildyn_contact::hertz::hertz as solve_hertz;
 use raildyn_contact::kalker::kalker_coefficients;
 use raildyn_contact::profile::{Profile, RailProfile, WheelProfile, s1002_wheel};
@@ -92,11 +92,17 @@ pub(super) fn cone_conicity(slope: f64, amplitude: f64, method_name: &str) -> Re
 
 /// A conicity case on profile files.
 pub(super) struct TrackCase<'a> {
+    /// Left wheel profile file.
     pub(super) wheel: &'a str,
+    pub(super) right_wheel: &'a str,
     pub(super) rail: &'a str,
     pub(super) gauge: f64,
     pub(super) flange_back: f64,
+    /// Left wheel radius [m].
     pub(super) wheel_radius: f64,
+    pub(super) right_wheel_radius: f64,
+    /// `solved` or `neglected`.
+    pub(super) roll: &'a str,
     pub(super) amplitude: f64,
     pub(super) method: &'a str,
 }
@@ -112,44 +118,79 @@ fn read_profile(name: &str) -> Result<Profile, String> {
     Profile::from_mm_text(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Δr tables of the sweeps already done, by (wheel, rail, gauge, flange back, radius): the
-/// EN 15302 cases ask 13 amplitudes of each.
-type SweepCache = Mutex<HashMap<String, DeltaRTable>>;
+/// Δr tables already built, by their inputs (a sweep, or a table file): the EN 15302 cases ask
+/// 14 amplitudes of each.
+type TableCache = Mutex<HashMap<String, DeltaRTable>>;
 
-fn sweep(case: &TrackCase<'_>) -> Result<DeltaRTable, String> {
-    static CACHE: OnceLock<SweepCache> = OnceLock::new();
-    let key = format!(
-        "{}|{}|{}|{}|{}",
-        case.wheel, case.rail, case.gauge, case.flange_back, case.wheel_radius
-    );
+/// The cached table of `key`, or `build`'s, cached.
+fn cached(
+    key: String,
+    build: impl FnOnce() -> Result<DeltaRTable, String>,
+) -> Result<DeltaRTable, String> {
+    static CACHE: OnceLock<TableCache> = OnceLock::new();
     let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
     if let Some(t) = cache.lock().map_err(err)?.get(&key) {
         return Ok(t.clone());
     }
-    let wheel = WheelProfile::new(read_profile(case.wheel)?).map_err(err)?;
+    let table = build()?;
+    cache.lock().map_err(err)?.insert(key, table.clone());
+    Ok(table)
+}
+
+fn sweep(case: &TrackCase<'_>) -> Result<DeltaRTable, String> {
+    let key = format!(
+        "{}|{}|{}|{}|{}|{}|{}|{}",
+        case.wheel,
+        case.right_wheel,
+        case.rail,
+        case.gauge,
+        case.flange_back,
+        case.wheel_radius,
+        case.right_wheel_radius,
+        case.roll
+    );
+    cached(key, || sweep_uncached(case))
+}
+
+fn sweep_uncached(case: &TrackCase<'_>) -> Result<DeltaRTable, String> {
+    let roll = RollModel::from_name(case.roll)
+        .ok_or_else(|| format!("unknown roll model '{}' (solved, neglected)", case.roll))?;
+    let left = WheelProfile::new(read_profile(case.wheel)?).map_err(err)?;
+    let right = WheelProfile::new(read_profile(case.right_wheel)?).map_err(err)?;
     let rail = RailProfile::in_track_frame(read_profile(case.rail)?).map_err(err)?;
     let track = WheelsetTrack::new(&WheelsetTrackSpec {
-        left_wheel: &wheel,
-        right_wheel: &wheel,
+        left_wheel: &left,
+        right_wheel: &right,
         left_rail: &rail,
         right_rail: &rail,
         gauge: case.gauge,
         flange_back: case.flange_back,
         left_radius: case.wheel_radius,
-        right_radius: case.wheel_radius,
+        right_radius: case.right_wheel_radius,
     })
-    .map_err(err)?;
+    .map_err(err)?
+    .with_roll_model(roll);
     let points = track
         .sweep(-SWEEP_HALF_RANGE, SWEEP_HALF_RANGE, SWEEP_POINTS)
         .map_err(err)?;
-    let table = DeltaRTable::from_geometry(&points).map_err(err)?;
-    cache.lock().map_err(err)?.insert(key, table.clone());
-    Ok(table)
+    DeltaRTable::from_geometry(&points).map_err(err)
 }
 
 /// tan γe of a wheelset on track from profile files.
 pub(super) fn conicity(case: &TrackCase<'_>) -> Result<f64, String> {
     let table = sweep(case)?;
     let c = conicity_curve(&table, &[case.amplitude], method(case.method)?).map_err(err)?;
+    Ok(c.points[0].tan_gamma_e)
+}
+
+/// tan γe from a Δr table file (`y_mm,delta_r_mm`) under `fixtures/`.
+pub(super) fn table_conicity(file: &str, amplitude: f64, method_name: &str) -> Result<f64, String> {
+    let table = cached(format!("table|{file}"), || {
+        let path = fixtures().join(file);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        DeltaRTable::from_csv_mm(&text).map_err(|e| format!("{}: {e}", path.display()))
+    })?;
+    let c = conicity_curve(&table, &[amplitude], method(method_name)?).map_err(err)?;
     Ok(c.points[0].tan_gamma_e)
 }

@@ -375,21 +375,32 @@ fn compute(input: &CaseInput) -> Result<f64, String> {
         } => contact::cone_conicity(*slope, *amplitude, method),
         CaseInput::ContactConicity {
             wheel,
+            right_wheel,
             rail,
             gauge,
             flange_back,
             wheel_radius,
+            right_wheel_radius,
+            roll,
             amplitude,
             method,
         } => contact::conicity(&contact::TrackCase {
             wheel,
+            right_wheel: right_wheel.as_deref().unwrap_or(wheel),
             rail,
             gauge: *gauge,
             flange_back: *flange_back,
             wheel_radius: *wheel_radius,
+            right_wheel_radius: right_wheel_radius.unwrap_or(*wheel_radius),
+            roll,
             amplitude: *amplitude,
             method,
         }),
+        CaseInput::ContactTableConicity {
+            table,
+            amplitude,
+            method,
+        } => contact::table_conicity(table, *amplitude, method),
     }
 }
 
