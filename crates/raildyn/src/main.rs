@@ -21,7 +21,7 @@ enum Command {
     Scale(cmd::scale::ScaleArgs),
     /// Root locus and critical speed of a vehicle file (Wickens' linear lateral model).
     Stability(cmd::stability::StabilityArgs),
-    /// Describing-function bifurcation diagram of a vehicle file from a Δr(y) table.
+    /// Describing-function bifurcation diagram of a vehicle file from profiles or a Δr(y) table.
     Bifurcation(cmd::bifurcation::BifurcationArgs),
     /// Hertz normal contact (semi-axes, pressure, approach) and Kalker creep coefficients.
     Hertz(cmd::hertz::HertzArgs),

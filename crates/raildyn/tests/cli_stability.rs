@@ -148,3 +148,103 @@ fn bifurcation_follows_the_closed_form_describing_function() {
     let lowest = &v["lowest_limit_cycle"];
     assert!((lowest["amplitude_mm"].as_f64().expect("amplitude") - 5.0).abs() < 1e-12);
 }
+
+/// `raildyn bifurcation` from wheel and rail profiles (S1002 on 60E1 at 1:40, the defaults of
+/// `raildyn conicity` for gauge, flange back and wheel diameter): λe(ŷ) is the harmonic conicity
+/// `raildyn conicity` gives for the same options, and each branch's critical speed is the linear
+/// critical speed of the vehicle at that conicity.
+#[test]
+fn bifurcation_from_profiles_composes_conicity_and_stability() {
+    let rig = rig();
+    let rig = rig.to_str().expect("utf-8");
+    let profiles = [
+        "--wheel",
+        "s1002",
+        "--rail",
+        "60E1",
+        "--inclination",
+        "1:40",
+        "--amplitudes-mm",
+        "1,2,3",
+    ];
+    let mut args = vec!["bifurcation", "--vehicle", rig, "--json"];
+    args.extend(profiles);
+    let v = json(&args);
+    assert_eq!(v["roll"].as_str(), Some("neglected"));
+    let mut args = vec!["conicity", "--method", "harmonic", "--json"];
+    args.extend(profiles);
+    let conicity = json(&args);
+    let points = conicity["points"].as_array().expect("points");
+    let branches = v["branches"].as_array().expect("branches");
+    assert_eq!(branches.len(), 3);
+    for (b, p) in branches.iter().zip(points) {
+        // One Δr sweep, one harmonic linearisation: the same numbers, not just close ones.
+        assert_eq!(b["amplitude_mm"].as_f64(), p["amplitude_mm"].as_f64());
+        assert_eq!(b["conicity"].as_f64(), p["tan_gamma_e"].as_f64());
+    }
+    let first = &branches[0];
+    let lambda = first["conicity"].as_f64().expect("conicity");
+    let set = format!("wheelset.conicity={lambda:e}");
+    let linear = json(&[
+        "stability",
+        "--vehicle",
+        rig,
+        "--set",
+        &set,
+        "--speeds",
+        "1:100:1",
+        "--json",
+    ]);
+    let speed = first["critical_speed"].as_f64().expect("critical_speed");
+    let expected = linear["critical_speed"].as_f64().expect("unstable");
+    assert!((speed - expected).abs() < SEARCH, "{speed} vs {expected}");
+}
+
+#[test]
+fn bifurcation_bad_profile_input_names_the_option() {
+    let rig = rig();
+    let rig = rig.to_str().expect("utf-8");
+    let base = ["bifurcation", "--vehicle", rig, "--wheel", "s1002"];
+    let run = |extra: &[&str]| {
+        let mut args = base.to_vec();
+        args.extend(extra);
+        let out = raildyn(&args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    // A rail is required with a wheel.
+    let err = run(&["--inclination", "1:40"]);
+    assert!(err.contains("--rail"), "{err}");
+    let err = run(&["--rail", "60E1", "--inclination", "1:0"]);
+    assert!(err.contains("--inclination") && err.contains('0'), "{err}");
+    let err = run(&[
+        "--rail",
+        "60E1",
+        "--inclination",
+        "1:40",
+        "--gauge-mm",
+        "-1435",
+    ]);
+    assert!(
+        err.contains("--gauge-mm") && err.contains("-1.435"),
+        "{err}"
+    );
+    let err = run(&[
+        "--rail",
+        "60E1",
+        "--inclination",
+        "1:40",
+        "--roll",
+        "sideways",
+    ]);
+    assert!(err.contains("--roll") && err.contains("sideways"), "{err}");
+    let err = run(&["--rail", "no-such-rail.txt", "--inclination", "1:40"]);
+    assert!(
+        err.contains("--rail") && err.contains("no-such-rail.txt"),
+        "{err}"
+    );
+    // Profiles and a table exclude each other.
+    let rdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/vehicles/cubic-rdf.csv");
+    let err = run(&["--rdf", rdf.to_str().expect("utf-8")]);
+    assert!(err.contains("--rdf") && err.contains("--wheel"), "{err}");
+}

@@ -17,6 +17,7 @@
 use crate::critical::{SearchOptions, critical_speed};
 use crate::error::{Result, VehicleError};
 use crate::vehicle::VehicleParameters;
+use rayon::prelude::*;
 
 /// One point of the bifurcation diagram.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,19 +71,22 @@ pub fn bifurcation(
             });
         }
     }
-    let mut points = Vec::with_capacity(curve.len());
-    for &(amplitude, conicity) in curve {
-        let mut v = vehicle.clone();
-        v.wheelset.conicity = conicity;
-        let r = critical_speed(&v.model()?.assemble(), options)?;
-        points.push(BranchPoint {
-            amplitude,
-            conicity,
-            critical_speed: r.speed,
-            omega: r.omega(),
-            stable: None,
-        });
-    }
+    // The amplitudes are independent linear problems: solved in parallel (rayon).
+    let mut points: Vec<BranchPoint> = curve
+        .par_iter()
+        .map(|&(amplitude, conicity)| {
+            let mut v = vehicle.clone();
+            v.wheelset.conicity = conicity;
+            let r = critical_speed(&v.model()?.assemble(), options)?;
+            Ok(BranchPoint {
+                amplitude,
+                conicity,
+                critical_speed: r.speed,
+                omega: r.omega(),
+                stable: None,
+            })
+        })
+        .collect::<Result<_>>()?;
     // Stability from the slope dV*/dŷ by central differences (one-sided at the ends).
     let n = points.len();
     for i in 0..n {

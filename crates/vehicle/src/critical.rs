@@ -6,10 +6,15 @@
 //! narrower than the tolerance (default 1e-6 m/s). The lowest + crossing is the critical speed;
 //! later crossings (re-stabilisation, further instabilities) are listed. Failure to converge is
 //! reported as data ([`Termination`]), not as an error.
+//!
+//! g needs eigenvalues only ([`crate::hqr`]); the scan's speeds are independent and solved in
+//! parallel (rayon), as are the brackets' refinements. The one eigenvector, of the mode at the
+//! critical speed, comes from inverse iteration on the second-order form.
 
 use crate::error::{Result, VehicleError};
-use crate::modal::{self, Eigensolver, Mode, ModeKind, classify};
+use crate::modal::{self, Complex, Eigensolver, Mode, ModeKind, classify};
 use crate::model::Assembled;
+use rayon::prelude::*;
 
 /// How a critical-speed search ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -105,23 +110,40 @@ impl CriticalSpeed {
 struct Margin<'a> {
     model: &'a Assembled,
     solver: Eigensolver,
+    values: Vec<Complex>,
     evaluations: usize,
 }
 
-impl Margin<'_> {
+impl<'a> Margin<'a> {
+    fn new(model: &'a Assembled) -> Self {
+        let n = 2 * model.dof();
+        Self {
+            model,
+            solver: Eigensolver::new(n, false),
+            values: Vec::with_capacity(n),
+            evaluations: 0,
+        }
+    }
+
     /// g(V) and the ω of the eigenvalue that sets it.
     fn at(&mut self, speed: f64) -> Result<(f64, f64)> {
         self.evaluations += 1;
-        let values = self.solver.eigenvalues(self.model, speed)?;
-        let scale = values.iter().map(|l| l.0.hypot(l.1)).fold(0.0, f64::max);
+        self.solver
+            .eigenvalues_into(self.model, speed, &mut self.values)?;
+        let scale = spectral_scale(&self.values);
         let mut best = (f64::NEG_INFINITY, 0.0);
-        for &l in &values {
+        for &l in &self.values {
             if classify(l, scale) == ModeKind::Oscillatory && l.1 > 0.0 && l.0 > best.0 {
                 best = (l.0, l.1);
             }
         }
         Ok(best)
     }
+}
+
+/// The largest |λ| of a spectrum [1/s].
+fn spectral_scale(values: &[Complex]) -> f64 {
+    values.iter().map(|l| l.0.hypot(l.1)).fold(0.0, f64::max)
 }
 
 /// Find the critical speed of `model` in a speed range.
@@ -139,52 +161,57 @@ pub fn critical_speed(model: &Assembled, options: &SearchOptions) -> Result<Crit
             step: (o.to - o.from) / o.scan_intervals.max(1) as f64,
         });
     }
-    let mut g = Margin {
-        model,
-        solver: Eigensolver::new(2 * model.dof(), false),
-        evaluations: 0,
-    };
     let step = (o.to - o.from) / o.scan_intervals as f64;
-    let mut crossings = Vec::new();
-    let mut termination = Termination::StableInRange;
-    let (mut v0, mut g0) = (o.from, g.at(o.from)?.0);
-    let unstable_at_start = g0 > 0.0;
-    for k in 1..=o.scan_intervals {
-        #[allow(clippy::cast_precision_loss)]
-        let v1 = if k == o.scan_intervals {
-            o.to
-        } else {
-            o.from + k as f64 * step
-        };
-        let g1 = g.at(v1)?.0;
-        if (g0 <= 0.0) != (g1 <= 0.0) {
-            let (crossing, converged) = refine(&mut g, (v0, g0), (v1, g1), &o)?;
-            if crossings.is_empty() && !unstable_at_start {
-                termination = if converged {
-                    Termination::Converged
-                } else {
-                    Termination::MaxIterations
-                };
+    #[allow(clippy::cast_precision_loss)]
+    let scan: Vec<f64> = (0..=o.scan_intervals)
+        .map(|k| {
+            if k == o.scan_intervals {
+                o.to
+            } else {
+                o.from + k as f64 * step
             }
-            crossings.push(crossing);
+        })
+        .collect();
+    let margins: Vec<f64> = scan
+        .par_iter()
+        .map_init(|| Margin::new(model), |g, &v| g.at(v).map(|m| m.0))
+        .collect::<Result<_>>()?;
+    let mut evaluations = scan.len();
+    let brackets: Vec<((f64, f64), (f64, f64))> = scan
+        .iter()
+        .zip(&margins)
+        .zip(scan.iter().zip(&margins).skip(1))
+        .filter(|((_, g0), (_, g1))| (**g0 <= 0.0) != (**g1 <= 0.0))
+        .map(|((&v0, &g0), (&v1, &g1))| ((v0, g0), (v1, g1)))
+        .collect();
+    let refined: Vec<(Crossing, bool, usize)> = brackets
+        .par_iter()
+        .map(|&(lo, hi)| {
+            let mut g = Margin::new(model);
+            refine(&mut g, lo, hi, &o).map(|(c, converged)| (c, converged, g.evaluations))
+        })
+        .collect::<Result<_>>()?;
+    let unstable_at_start = margins[0] > 0.0;
+    let termination = if unstable_at_start {
+        Termination::UnstableAtStart
+    } else {
+        match refined.first() {
+            Some((_, true, _)) => Termination::Converged,
+            Some((_, false, _)) => Termination::MaxIterations,
+            None => Termination::StableInRange,
         }
-        (v0, g0) = (v1, g1);
-    }
-    if unstable_at_start {
-        termination = Termination::UnstableAtStart;
+    };
+    let mut crossings = Vec::with_capacity(refined.len());
+    for (c, _, e) in refined {
+        evaluations += e;
+        crossings.push(c);
     }
     let first = crossings
         .iter()
         .find(|c| c.direction == Direction::Destabilising)
         .copied();
     let (speed, mode) = match (unstable_at_start, first) {
-        (false, Some(c)) => {
-            // The mode at the crossing: the oscillatory mode whose real part is largest.
-            let mode = modal::modes(model, c.speed)?
-                .into_iter()
-                .find(|m| m.kind == ModeKind::Oscillatory);
-            (Some(c.speed), mode)
-        }
+        (false, Some(c)) => (Some(c.speed), least_stable_mode(model, c.speed)?),
         _ => (None, None),
     };
     Ok(CriticalSpeed {
@@ -193,8 +220,21 @@ pub fn critical_speed(model: &Assembled, options: &SearchOptions) -> Result<Crit
         crossings,
         searched_to: o.to,
         termination,
-        evaluations: g.evaluations,
+        evaluations,
     })
+}
+
+/// The oscillatory mode with the largest real part at speed V [m/s] (Im λ > 0), if any.
+fn least_stable_mode(model: &Assembled, speed: f64) -> Result<Option<Mode>> {
+    let values = Eigensolver::new(2 * model.dof(), false).eigenvalues(model, speed)?;
+    let scale = spectral_scale(&values);
+    values
+        .iter()
+        .copied()
+        .filter(|&l| l.1 > 0.0 && classify(l, scale) == ModeKind::Oscillatory)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|eigenvalue| modal::mode_of(model, speed, eigenvalue, scale))
+        .transpose()
 }
 
 /// Illinois regula falsi on a bracket [a, b] with g(a)·g(b) < 0.

@@ -4,198 +4,320 @@
 //! (2nd ed., §11.5–11.6).
 //!
 //! The state matrices of rail vehicles are small (14 to 34 rows) and solved thousands of times in
-//! a root locus or a critical-speed search; this allocation-free path is several times faster
-//! there than a general blocked eigensolver. Eigenvectors, when needed, come from
-//! [`inverse_iteration`]. Results are cross-checked against faer's solver in the tests.
+//! a root locus or a critical-speed search; this path, with its buffers in a reusable
+//! [`Workspace`], allocates nothing per matrix and is several times faster there than a general
+//! blocked eigensolver. The balancing keeps its row and column sums up to date instead of
+//! recomputing them, and the elimination applies each step's column operations as one
+//! contiguous dot product per row; the QR sweeps are EISPACK's, touching the active block only.
+//! Eigenvectors, when needed, come from [`inverse_iteration`]. Results are cross-checked against
+//! faer's solver in the tests.
 
 use crate::modal::Complex;
 
 /// Iterations allowed per eigenvalue before the QR sweep gives up (EISPACK uses 30).
 const MAX_ITERATIONS: usize = 30;
 
-/// Balance `a` (n×n, row-major) in place by powers of 2 so rows and columns have similar norms
-/// (Parlett–Reinsch). Eigenvalues are unchanged; their sensitivity to rounding drops.
-fn balance(a: &mut [f64], n: usize) {
-    const RADIX: f64 = 2.0;
+/// The radix of the balancing factors: powers of 2 scale without rounding error.
+const RADIX: f64 = 2.0;
+
+/// Reusable buffers for the eigenvalues of n×n matrices, so that a speed sweep allocates nothing
+/// per matrix.
+///
+/// Every call starts afresh (the balancing is not carried over), so an eigenvalue is a function
+/// of its matrix alone, whatever was solved before and on whichever thread.
+#[derive(Debug, Clone)]
+pub struct Workspace {
+    n: usize,
+    /// Off-diagonal row sums Σ_j≠i |a_ij| during balancing.
+    rows: Vec<f64>,
+    /// Off-diagonal column sums Σ_i≠j |a_ij| during balancing.
+    columns: Vec<f64>,
+    /// Gauss multipliers of one elimination step.
+    multipliers: Vec<f64>,
+}
+
+impl Workspace {
+    /// Buffers for n×n matrices.
+    #[must_use]
+    pub fn new(n: usize) -> Self {
+        Self {
+            n,
+            rows: vec![0.0; n],
+            columns: vec![0.0; n],
+            multipliers: vec![0.0; n],
+        }
+    }
+
+    /// The matrix size n.
+    #[must_use]
+    pub fn size(&self) -> usize {
+        self.n
+    }
+
+    /// The eigenvalues of the real n×n matrix `a` (row-major, overwritten) written to `out`, or
+    /// `false` if the QR iteration does not converge. Complex pairs are adjacent, positive
+    /// imaginary part second. No allocation once `out` has room for n values.
+    ///
+    /// # Panics
+    /// When `a` is not n×n (a programming error, not user input).
+    pub fn eigenvalues(&mut self, a: &mut [f64], out: &mut Vec<Complex>) -> bool {
+        let n = self.n;
+        assert_eq!(a.len(), n * n, "a must be n×n");
+        out.clear();
+        if n == 0 {
+            return true;
+        }
+        sums(a, n, &mut self.rows, &mut self.columns);
+        balance(a, n, &mut self.rows, &mut self.columns);
+        hessenberg(a, n, &mut self.multipliers);
+        out.resize(n, (0.0, 0.0));
+        hqr(a, n, out)
+    }
+}
+
+/// Off-diagonal row and column sums Σ_j≠i |a_ij|, Σ_i≠j |a_ij| of the m×m matrix `a`, in one
+/// contiguous pass.
+fn sums(a: &[f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
+    let (rows, columns) = (&mut rows[..m], &mut columns[..m]);
+    rows.fill(0.0);
+    columns.fill(0.0);
+    for (i, row) in a.chunks_exact(m).enumerate() {
+        let mut r = 0.0;
+        for (c, &x) in columns.iter_mut().zip(row) {
+            r += x.abs();
+            *c += x.abs();
+        }
+        let d = row[i].abs();
+        rows[i] = r - d;
+        columns[i] -= d;
+    }
+}
+
+/// Balance the m×m matrix `a` in place by powers of 2 so that rows and columns have similar
+/// norms (Parlett–Reinsch, as EISPACK's `balanc`), from its off-diagonal sums ([`sums`]), kept
+/// up to date as rows and columns are scaled. Powers of 2 scale without rounding: the
+/// eigenvalues are exactly those of the input.
+fn balance(a: &mut [f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
     let sqrdx = RADIX * RADIX;
     let mut done = false;
     while !done {
         done = true;
-        for i in 0..n {
-            let (mut c, mut r) = (0.0, 0.0);
-            for j in 0..n {
-                if j != i {
-                    c += a[j * n + i].abs();
-                    r += a[i * n + j].abs();
-                }
+        for i in 0..m {
+            let (mut c, r) = (columns[i], rows[i]);
+            if !(c > 0.0 && r > 0.0) {
+                continue;
             }
-            if c > 0.0 && r > 0.0 {
-                let mut g = r / RADIX;
-                let mut f = 1.0;
-                let s = c + r;
-                while c < g {
-                    f *= RADIX;
-                    c *= sqrdx;
-                }
-                g = r * RADIX;
-                while c > g {
-                    f /= RADIX;
-                    c /= sqrdx;
-                }
-                if (c + r) / f < 0.95 * s {
-                    done = false;
-                    let g = 1.0 / f;
-                    for j in 0..n {
-                        a[i * n + j] *= g;
+            let mut g = r / RADIX;
+            let mut f = 1.0;
+            let s = c + r;
+            while c < g {
+                f *= RADIX;
+                c *= sqrdx;
+            }
+            g = r * RADIX;
+            while c > g {
+                f /= RADIX;
+                c /= sqrdx;
+            }
+            if (c + r) / f < 0.95 * s {
+                done = false;
+                let g = 1.0 / f;
+                // Row i by 1/f: its row sum, and each column sum through a_ij.
+                let row = &mut a[i * m..(i + 1) * m];
+                for (j, x) in row.iter_mut().enumerate() {
+                    if j != i {
+                        columns[j] += (g - 1.0) * x.abs();
                     }
-                    for j in 0..n {
-                        a[j * n + i] *= f;
-                    }
+                    *x *= g;
                 }
+                rows[i] *= g;
+                // Column i by f: its column sum, and each row sum through a_ji.
+                for (j, row) in a.chunks_exact_mut(m).enumerate() {
+                    let x = &mut row[i];
+                    if j != i {
+                        rows[j] += (f - 1.0) * x.abs();
+                    }
+                    *x *= f;
+                }
+                columns[i] *= f;
             }
         }
     }
 }
 
-/// Reduce to upper Hessenberg form by Gaussian elimination with pivoting (similarity
-/// transformations); entries below the subdiagonal are set to zero.
-fn hessenberg(a: &mut [f64], n: usize) {
+/// Reduce the m×m matrix `a` to upper Hessenberg form by Gaussian elimination with pivoting
+/// (EISPACK's `elmhes`): per column, N⁻¹·A·N with N = I + Σᵢ yᵢ·eᵢ·eₘᵀ, the row operations
+/// first, then the column operations as one dot product per row (the Gauss transforms of one
+/// step commute). Entries below the subdiagonal are set to zero.
+fn hessenberg(a: &mut [f64], n: usize, multipliers: &mut [f64]) {
     for m in 1..n.saturating_sub(1) {
         let mut x: f64 = 0.0;
-        let mut i = m;
+        let mut pivot = m;
         for j in m..n {
-            if a[j * n + m - 1].abs() > x.abs() {
-                x = a[j * n + m - 1];
-                i = j;
+            let v = a[j * n + m - 1];
+            if v.abs() > x.abs() {
+                x = v;
+                pivot = j;
             }
         }
-        if i != m {
-            for j in (m - 1)..n {
-                a.swap(i * n + j, m * n + j);
-            }
-            for j in 0..n {
-                a.swap(j * n + i, j * n + m);
+        if pivot != m {
+            let (head, tail) = a.split_at_mut(pivot * n);
+            head[m * n + m - 1..(m + 1) * n].swap_with_slice(&mut tail[m - 1..n]);
+            for row in a.chunks_exact_mut(n) {
+                row.swap(pivot, m);
             }
         }
-        if x != 0.0 {
-            for i in (m + 1)..n {
-                let mut y = a[i * n + m - 1];
-                if y != 0.0 {
-                    y /= x;
-                    a[i * n + m - 1] = y;
-                    for j in m..n {
-                        a[i * n + j] -= y * a[m * n + j];
-                    }
-                    for j in 0..n {
-                        a[j * n + m] += y * a[j * n + i];
-                    }
+        if x == 0.0 {
+            continue;
+        }
+        let mut any = false;
+        let (head, tail) = a.split_at_mut((m + 1) * n);
+        let pivot_row = &head[m * n + m..(m + 1) * n];
+        for (row, yi) in tail.chunks_exact_mut(n).zip(&mut multipliers[m + 1..n]) {
+            let v = row[m - 1];
+            row[m - 1] = 0.0;
+            *yi = v / x;
+            if v != 0.0 {
+                any = true;
+                let t = *yi;
+                for (r, &p) in row[m..].iter_mut().zip(pivot_row) {
+                    *r -= t * p;
                 }
             }
         }
-    }
-    for i in 2..n {
-        for j in 0..i - 1 {
-            a[i * n + j] = 0.0;
+        if !any {
+            continue;
+        }
+        let y = &multipliers[m + 1..n];
+        for row in a.chunks_exact_mut(n) {
+            let (left, right) = row.split_at_mut(m + 1);
+            left[m] += dot(&right[..n - m - 1], y);
         }
     }
+}
+
+/// Σ xᵢ·yᵢ with four partial sums (independent chains the processor can overlap).
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut s = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        s[0] += a[0] * b[0];
+        s[1] += a[1] * b[1];
+        s[2] += a[2] * b[2];
+        s[3] += a[3] * b[3];
+    }
+    let mut t = (s[0] + s[1]) + (s[2] + s[3]);
+    for (a, b) in xr.iter().zip(yr) {
+        t += a * b;
+    }
+    t
 }
 
 /// The eigenvalues of the real n×n matrix `a` (row-major, overwritten), or `None` if the QR
 /// iteration does not converge. Complex pairs are adjacent, positive imaginary part second.
+/// For many matrices of one size, [`Workspace::eigenvalues`] reuses its buffers.
 #[must_use]
+pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Option<Vec<Complex>> {
+    let mut out = Vec::with_capacity(n);
+    Workspace::new(n).eigenvalues(a, &mut out).then_some(out)
+}
+
+/// Francis double-shift QR on the upper Hessenberg `a` (EISPACK's `hqr`, eigenvalues only: the
+/// sweeps touch the active block alone). Writes the eigenvalues to `w`; `false` when an
+/// eigenvalue needs more than [`MAX_ITERATIONS`] sweeps.
 #[allow(
     clippy::float_cmp,
     clippy::many_single_char_names,
-    clippy::too_many_lines
+    clippy::too_many_lines,
+    clippy::similar_names
 )]
-pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Option<Vec<Complex>> {
-    assert_eq!(a.len(), n * n, "a must be n×n");
-    balance(a, n);
-    hessenberg(a, n);
-    let mut wr = vec![0.0; n];
-    let mut wi = vec![0.0; n];
+fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
+    if n == 0 {
+        return true;
+    }
     let mut anorm = 0.0;
-    for i in 0..n {
-        for j in i.saturating_sub(1)..n {
-            anorm += a[i * n + j].abs();
+    for (i, row) in a.chunks_exact(n).enumerate() {
+        for x in &row[i.saturating_sub(1)..] {
+            anorm += x.abs();
         }
     }
-    // Indices are signed to follow the published algorithm's loops closely.
-    let mut nn = n as isize - 1;
+    let mut nn = n - 1;
     let mut t = 0.0;
-    let idx = |i: isize, j: isize| i as usize * n + j as usize;
-    while nn >= 0 {
+    // `nn` counts down; the loop ends after the last (row 0) eigenvalue is stored.
+    loop {
         let mut its = 0;
         loop {
             // Look for a single small subdiagonal element.
             let mut l = nn;
             while l >= 1 {
-                let mut s = a[idx(l - 1, l - 1)].abs() + a[idx(l, l)].abs();
+                let mut s = a[(l - 1) * n + l - 1].abs() + a[l * n + l].abs();
                 if s == 0.0 {
                     s = anorm;
                 }
                 // Deflation test: the subdiagonal entry is negligible against its neighbours.
-                if a[idx(l, l - 1)].abs() + s == s {
-                    a[idx(l, l - 1)] = 0.0;
+                if a[l * n + l - 1].abs() + s == s {
+                    a[l * n + l - 1] = 0.0;
                     break;
                 }
                 l -= 1;
             }
-            let mut x = a[idx(nn, nn)];
+            let mut x = a[nn * n + nn];
             if l == nn {
-                wr[nn as usize] = x + t;
-                wi[nn as usize] = 0.0;
+                w[nn] = (x + t, 0.0);
+                if nn == 0 {
+                    return true;
+                }
                 nn -= 1;
                 break;
             }
-            let mut y = a[idx(nn - 1, nn - 1)];
-            let mut w = a[idx(nn, nn - 1)] * a[idx(nn - 1, nn)];
-            if l == nn - 1 {
+            let mut y = a[(nn - 1) * n + nn - 1];
+            let mut ww = a[nn * n + nn - 1] * a[(nn - 1) * n + nn];
+            if l + 1 == nn {
                 let p = 0.5 * (y - x);
-                let q = p * p + w;
+                let q = p * p + ww;
                 let mut z = q.abs().sqrt();
                 x += t;
-                let (i1, i0) = (nn as usize, nn as usize - 1);
                 if q >= 0.0 {
                     z = p + z.copysign(p);
-                    wr[i0] = x + z;
-                    wr[i1] = if z != 0.0 { x - w / z } else { x + z };
-                    wi[i0] = 0.0;
-                    wi[i1] = 0.0;
+                    let second = if z != 0.0 { x - ww / z } else { x + z };
+                    w[nn - 1] = (x + z, 0.0);
+                    w[nn] = (second, 0.0);
                 } else {
-                    wr[i0] = x + p;
-                    wr[i1] = x + p;
-                    wi[i0] = -z;
-                    wi[i1] = z;
+                    w[nn - 1] = (x + p, -z);
+                    w[nn] = (x + p, z);
+                }
+                if nn < 2 {
+                    return true;
                 }
                 nn -= 2;
                 break;
             }
             if its == MAX_ITERATIONS {
-                return None;
+                return false;
             }
             if its == 10 || its == 20 {
                 // Exceptional shift.
                 t += x;
                 for i in 0..=nn {
-                    a[idx(i, i)] -= x;
+                    a[i * n + i] -= x;
                 }
-                let s = a[idx(nn, nn - 1)].abs() + a[idx(nn - 1, nn - 2)].abs();
+                let s = a[nn * n + nn - 1].abs() + a[(nn - 1) * n + nn - 2].abs();
                 x = 0.75 * s;
                 y = x;
-                w = -0.4375 * s * s;
+                ww = -0.4375 * s * s;
             }
             its += 1;
             // Form the shift and look for two consecutive small subdiagonal elements.
             let mut m = nn - 2;
             let (mut p, mut q, mut r);
             loop {
-                let z = a[idx(m, m)];
+                let z = a[m * n + m];
                 r = x - z;
                 let s = y - z;
-                p = (r * s - w) / a[idx(m + 1, m)] + a[idx(m, m + 1)];
-                q = a[idx(m + 1, m + 1)] - z - r - s;
-                r = a[idx(m + 2, m + 1)];
+                p = (r * s - ww) / a[(m + 1) * n + m] + a[m * n + m + 1];
+                q = a[(m + 1) * n + m + 1] - z - r - s;
+                r = a[(m + 2) * n + m + 1];
                 let s = p.abs() + q.abs() + r.abs();
                 p /= s;
                 q /= s;
@@ -203,103 +325,98 @@ pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Option<Vec<Complex>> {
                 if m == l {
                     break;
                 }
-                let u = a[idx(m, m - 1)].abs() * (q.abs() + r.abs());
-                let v =
-                    p.abs() * (a[idx(m - 1, m - 1)].abs() + z.abs() + a[idx(m + 1, m + 1)].abs());
+                let u = a[m * n + m - 1].abs() * (q.abs() + r.abs());
+                let v = p.abs()
+                    * (a[(m - 1) * n + m - 1].abs() + z.abs() + a[(m + 1) * n + m + 1].abs());
                 if u + v == v {
                     break;
                 }
                 m -= 1;
             }
             for i in (m + 2)..=nn {
-                a[idx(i, i - 2)] = 0.0;
+                a[i * n + i - 2] = 0.0;
                 if i != m + 2 {
-                    a[idx(i, i - 3)] = 0.0;
+                    a[i * n + i - 3] = 0.0;
                 }
             }
             // Double QR step on rows l..nn and columns m..nn.
-            let mut k = m;
-            while k < nn {
+            for k in m..nn {
+                let three = k + 1 != nn;
                 if k != m {
-                    p = a[idx(k, k - 1)];
-                    q = a[idx(k + 1, k - 1)];
-                    r = if k != nn - 1 {
-                        a[idx(k + 2, k - 1)]
-                    } else {
-                        0.0
-                    };
+                    p = a[k * n + k - 1];
+                    q = a[(k + 1) * n + k - 1];
+                    r = if three { a[(k + 2) * n + k - 1] } else { 0.0 };
                     x = p.abs() + q.abs() + r.abs();
                     if x != 0.0 {
-                        p /= x;
-                        q /= x;
-                        r /= x;
+                        let inv = 1.0 / x;
+                        p *= inv;
+                        q *= inv;
+                        r *= inv;
                     }
                 }
                 let s = (p * p + q * q + r * r).sqrt().copysign(p);
-                if s != 0.0 {
-                    if k == m {
-                        if l != m {
-                            a[idx(k, k - 1)] = -a[idx(k, k - 1)];
-                        }
-                    } else {
-                        a[idx(k, k - 1)] = -s * x;
+                if s == 0.0 {
+                    continue;
+                }
+                if k == m {
+                    if l != m {
+                        a[k * n + k - 1] = -a[k * n + k - 1];
                     }
-                    p += s;
-                    x = p / s;
-                    y = q / s;
-                    let z = r / s;
-                    q /= p;
-                    r /= p;
-                    // Row update on rows k, k+1 (, k+2), columns k..=nn: disjoint row slices
-                    // so the loop runs without bounds checks.
-                    let (ku, nu) = (k as usize, nn as usize);
-                    let (head, tail) = a.split_at_mut((ku + 1) * n);
-                    let row_k = &mut head[ku * n + ku..ku * n + nu + 1];
-                    if k != nn - 1 {
-                        let (r1, r2) = tail.split_at_mut(n);
-                        let row_k1 = &mut r1[ku..=nu];
-                        let row_k2 = &mut r2[ku..=nu];
-                        for ((a0, a1), a2) in row_k.iter_mut().zip(row_k1).zip(row_k2) {
-                            let pp = *a0 + q * *a1 + r * *a2;
-                            *a2 -= pp * z;
-                            *a1 -= pp * y;
-                            *a0 -= pp * x;
-                        }
-                    } else {
-                        let row_k1 = &mut tail[ku..=nu];
-                        for (a0, a1) in row_k.iter_mut().zip(row_k1) {
-                            let pp = *a0 + q * *a1;
-                            *a1 -= pp * y;
-                            *a0 -= pp * x;
-                        }
+                } else {
+                    a[k * n + k - 1] = -s * x;
+                }
+                // Reciprocals: one division each on the sweep's serial path.
+                p += s;
+                let inv_s = 1.0 / s;
+                x = p * inv_s;
+                y = q * inv_s;
+                let z = r * inv_s;
+                let inv_p = 1.0 / p;
+                q *= inv_p;
+                r *= inv_p;
+                // Row update on rows k, k+1 (, k+2), columns k..=nn: disjoint row slices.
+                let (head, tail) = a.split_at_mut((k + 1) * n);
+                let row_k = &mut head[k * n + k..=k * n + nn];
+                if three {
+                    let (r1, r2) = tail.split_at_mut(n);
+                    let row_k1 = &mut r1[k..=nn];
+                    let row_k2 = &mut r2[k..=nn];
+                    for ((a0, a1), a2) in row_k.iter_mut().zip(row_k1).zip(row_k2) {
+                        let pp = *a0 + q * *a1 + r * *a2;
+                        *a2 -= pp * z;
+                        *a1 -= pp * y;
+                        *a0 -= pp * x;
                     }
-                    let mmin = if nn < k + 3 { nn } else { k + 3 };
-                    let ku = k as usize;
-                    if k != nn - 1 {
-                        for row in a[l as usize * n..(mmin as usize + 1) * n].chunks_exact_mut(n) {
-                            let c = &mut row[ku..ku + 3];
-                            let pp = x * c[0] + y * c[1] + z * c[2];
-                            c[2] -= pp * r;
-                            c[1] -= pp * q;
-                            c[0] -= pp;
-                        }
-                    } else {
-                        for row in a[l as usize * n..(mmin as usize + 1) * n].chunks_exact_mut(n) {
-                            let c = &mut row[ku..ku + 2];
-                            let pp = x * c[0] + y * c[1];
-                            c[1] -= pp * q;
-                            c[0] -= pp;
-                        }
+                } else {
+                    let row_k1 = &mut tail[k..=nn];
+                    for (a0, a1) in row_k.iter_mut().zip(row_k1) {
+                        let pp = *a0 + q * *a1;
+                        *a1 -= pp * y;
+                        *a0 -= pp * x;
                     }
                 }
-                k += 1;
-            }
-            if l >= nn - 1 {
-                break;
+                // Column update on rows l..=min(nn, k+3), columns k, k+1 (, k+2).
+                let last = nn.min(k + 3);
+                let rows = &mut a[l * n..(last + 1) * n];
+                if three {
+                    for row in rows.chunks_exact_mut(n) {
+                        let c = &mut row[k..k + 3];
+                        let pp = x * c[0] + y * c[1] + z * c[2];
+                        c[2] -= pp * r;
+                        c[1] -= pp * q;
+                        c[0] -= pp;
+                    }
+                } else {
+                    for row in rows.chunks_exact_mut(n) {
+                        let c = &mut row[k..k + 2];
+                        let pp = x * c[0] + y * c[1];
+                        c[1] -= pp * q;
+                        c[0] -= pp;
+                    }
+                }
             }
         }
     }
-    Some(wr.into_iter().zip(wi).collect())
 }
 
 /// An eigenvector of the real n×n matrix `a` (row-major) for the eigenvalue estimate `mu`, by
@@ -307,17 +424,26 @@ pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Option<Vec<Complex>> {
 /// pivoting, twice, and normalise to unit 2-norm.
 #[must_use]
 pub fn inverse_iteration(a: &[f64], n: usize, mu: Complex) -> Vec<Complex> {
-    // Perturb μ by a relative 1e-10 so A − μI is not exactly singular.
-    let scale = a
-        .iter()
-        .fold(0.0_f64, |m, x| m.max(x.abs()))
-        .max(f64::MIN_POSITIVE);
-    let shift = (mu.0 + 1e-10 * scale, mu.1 + 1e-10 * scale);
+    let scale = a.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
     let mut m: Vec<Complex> = a.iter().map(|&x| (x, 0.0)).collect();
     for i in 0..n {
-        m[i * n + i].0 -= shift.0;
-        m[i * n + i].1 -= shift.1;
+        m[i * n + i].0 -= mu.0;
+        m[i * n + i].1 -= mu.1;
     }
+    null_vector(m, n, scale)
+}
+
+/// A unit vector x with M·x ≈ 0 for the nearly singular complex n×n matrix `m` (row-major):
+/// LU with partial pivoting, then two solves M·x = b from b = (1, …, 1) (inverse iteration at
+/// a shift already within rounding of an eigenvalue). An exactly zero pivot is replaced by
+/// ε·`scale` (the size of the entries of the matrix before the shift; 1 if zero), as in
+/// EISPACK's `invit`.
+pub(crate) fn null_vector(mut m: Vec<Complex>, n: usize, scale: f64) -> Vec<Complex> {
+    let scale = if scale > 0.0 && scale.is_finite() {
+        scale
+    } else {
+        1.0
+    };
     let mul = |p: Complex, q: Complex| (p.0 * q.0 - p.1 * q.1, p.0 * q.1 + p.1 * q.0);
     let div = |p: Complex, q: Complex| {
         let d = q.0 * q.0 + q.1 * q.1;
@@ -406,6 +532,42 @@ mod tests {
                 (x.0 - y.0).abs() < AGREEMENT && (x.1 - y.1).abs() < AGREEMENT,
                 "{e:?}"
             );
+        }
+    }
+
+    #[test]
+    fn zero_rows_and_columns_keep_the_spectrum() {
+        // A zero off-diagonal row and column (a coordinate without stiffness, a free rigid-body
+        // motion): balancing leaves them alone, the reduction and QR split there.
+        let n = 9;
+        let mut state: u64 = 0x1234_5678_9abc_def0;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut a: Vec<f64> = (0..n * n).map(|_| next()).collect();
+        for j in 0..n {
+            if j != 2 {
+                a[2 * n + j] = 0.0;
+            }
+            if j != 5 {
+                a[j * n + 5] = 0.0;
+            }
+        }
+        let m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
+        let reference = sorted(
+            m.eigenvalues()
+                .unwrap()
+                .into_iter()
+                .map(|c| (c.re, c.im))
+                .collect(),
+        );
+        let ours = sorted(eigenvalues_in_place(&mut a.clone(), n).unwrap());
+        assert_eq!(ours.len(), n);
+        for (x, y) in ours.iter().zip(&reference) {
+            assert!((x.0 - y.0).hypot(x.1 - y.1) < AGREEMENT, "{x:?} vs {y:?}");
         }
     }
 

@@ -93,19 +93,25 @@ impl Mode {
 /// A reusable eigensolver for state matrices of one size (buffers allocated once).
 pub struct Eigensolver {
     n: usize,
+    /// faer's eigendecomposition, when eigenvectors are wanted.
+    vectors: Option<Vectors>,
+    dense: Vec<f64>,
+    hqr: crate::hqr::Workspace,
+}
+
+/// Buffers of faer's eigendecomposition with right eigenvectors.
+struct Vectors {
     buffer: MemBuffer,
-    vectors: bool,
     s_re: Diag<f64>,
     s_im: Diag<f64>,
     u: Mat<f64>,
-    dense: Vec<f64>,
 }
 
 impl std::fmt::Debug for Eigensolver {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Eigensolver")
             .field("n", &self.n)
-            .field("vectors", &self.vectors)
+            .field("vectors", &self.vectors.is_some())
             .finish_non_exhaustive()
     }
 }
@@ -114,46 +120,27 @@ impl Eigensolver {
     /// A solver for n×n matrices; `vectors` selects whether eigenvectors are computed.
     #[must_use]
     pub fn new(n: usize, vectors: bool) -> Self {
-        let right = if vectors {
-            ComputeEigenvectors::Yes
-        } else {
-            ComputeEigenvectors::No
-        };
-        let req = evd::evd_scratch::<f64>(
-            n,
-            ComputeEigenvectors::No,
-            right,
-            Par::Seq,
-            Default::default(),
-        );
+        let vectors = vectors.then(|| {
+            let req = evd::evd_scratch::<f64>(
+                n,
+                ComputeEigenvectors::No,
+                ComputeEigenvectors::Yes,
+                Par::Seq,
+                Default::default(),
+            );
+            Vectors {
+                buffer: MemBuffer::new(req),
+                s_re: Diag::zeros(n),
+                s_im: Diag::zeros(n),
+                u: Mat::zeros(n, n),
+            }
+        });
         Self {
             n,
-            buffer: MemBuffer::new(req),
             vectors,
-            s_re: Diag::zeros(n),
-            s_im: Diag::zeros(n),
-            u: Mat::zeros(n, if vectors { n } else { 0 }),
             dense: vec![0.0; n * n],
+            hqr: crate::hqr::Workspace::new(n),
         }
-    }
-
-    fn solve(&mut self, s: &Mat<f64>, speed: f64) -> Result<()> {
-        let u = if self.vectors {
-            Some(self.u.as_mut())
-        } else {
-            None
-        };
-        evd::evd_real(
-            s.as_ref(),
-            self.s_re.as_mut(),
-            self.s_im.as_mut(),
-            None,
-            u,
-            Par::Seq,
-            MemStack::new(&mut self.buffer),
-            Default::default(),
-        )
-        .map_err(|_| VehicleError::EigenFailure { speed })
     }
 
     /// All 2n eigenvalues of the state matrix at speed V [m/s] (conjugate pairs adjacent), by the
@@ -163,11 +150,29 @@ impl Eigensolver {
     /// [`VehicleError::InvalidSpeed`] for V ≤ 0 or non-finite; [`VehicleError::EigenFailure`]
     /// when the QR iteration does not converge.
     pub fn eigenvalues(&mut self, model: &Assembled, speed: f64) -> Result<Vec<Complex>> {
-        let n = self.n;
+        let mut out = Vec::with_capacity(self.n);
+        self.eigenvalues_into(model, speed, &mut out)?;
+        Ok(out)
+    }
+
+    /// As [`Eigensolver::eigenvalues`], written to `out` (no allocation once it has room for 2n
+    /// values).
+    ///
+    /// # Errors
+    /// As [`Eigensolver::eigenvalues`].
+    pub fn eigenvalues_into(
+        &mut self,
+        model: &Assembled,
+        speed: f64,
+        out: &mut Vec<Complex>,
+    ) -> Result<()> {
         model.state_matrix_into(speed, &mut self.dense)?;
-        debug_assert_eq!(self.dense.len(), n * n);
-        crate::hqr::eigenvalues_in_place(&mut self.dense, n)
-            .ok_or(VehicleError::EigenFailure { speed })
+        debug_assert_eq!(self.dense.len(), self.n * self.n);
+        if self.hqr.eigenvalues(&mut self.dense, out) {
+            Ok(())
+        } else {
+            Err(VehicleError::EigenFailure { speed })
+        }
     }
 
     /// All 2n eigenpairs at speed V: eigenvalue and full state eigenvector (unit 2-norm).
@@ -179,27 +184,35 @@ impl Eigensolver {
         model: &Assembled,
         speed: f64,
     ) -> Result<Vec<(Complex, Vec<Complex>)>> {
-        if !self.vectors {
+        let Some(f) = self.vectors.as_mut() else {
             return Err(VehicleError::InvalidModel(
                 "eigensolver was built without eigenvectors".into(),
             ));
-        }
+        };
         let s = model.state_matrix(speed)?;
-        self.solve(&s, speed)?;
+        evd::evd_real(
+            s.as_ref(),
+            f.s_re.as_mut(),
+            f.s_im.as_mut(),
+            None,
+            Some(f.u.as_mut()),
+            Par::Seq,
+            MemStack::new(&mut f.buffer),
+            Default::default(),
+        )
+        .map_err(|_| VehicleError::EigenFailure { speed })?;
         let n = self.n;
         let mut out = Vec::with_capacity(n);
         let mut j = 0;
         while j < n {
-            let (re, im) = (self.s_re[j], self.s_im[j]);
+            let (re, im) = (f.s_re[j], f.s_im[j]);
             if im == 0.0 || j + 1 == n {
-                let v: Vec<Complex> = (0..n).map(|i| (self.u[(i, j)], 0.0)).collect();
+                let v: Vec<Complex> = (0..n).map(|i| (f.u[(i, j)], 0.0)).collect();
                 out.push(((re, 0.0), normalised(v)));
                 j += 1;
             } else {
                 // faer's real layout: columns j, j+1 hold Re and Im of the vector of λ_j.
-                let v: Vec<Complex> = (0..n)
-                    .map(|i| (self.u[(i, j)], self.u[(i, j + 1)]))
-                    .collect();
+                let v: Vec<Complex> = (0..n).map(|i| (f.u[(i, j)], f.u[(i, j + 1)])).collect();
                 let w: Vec<Complex> = v.iter().map(|&(a, b)| (a, -b)).collect();
                 out.push(((re, im), normalised(v)));
                 out.push(((re, -im), normalised(w)));
@@ -208,6 +221,60 @@ impl Eigensolver {
         }
         Ok(out)
     }
+}
+
+/// The unit state eigenvector of the state matrix `s` (row-major 2n×2n, of the form
+/// [0 I; X Y] of [`Assembled::state_matrix`]) for its eigenvalue μ, from the second-order form:
+///
+/// ```text
+/// S·(x, y) = μ·(x, y)  ⇔  y = μ·x  and  (μ²·I − μ·Y − X)·x = 0
+/// ```
+/// so one n×n complex inverse iteration ([`crate::hqr`]) replaces a 2n×2n one; v = (x, μx),
+/// scaled to unit 2-norm [-].
+pub(crate) fn state_eigenvector(s: &[f64], dof: usize, mu: Complex) -> Vec<Complex> {
+    let (n, w) = (dof, 2 * dof);
+    let mu2 = (mu.0 * mu.0 - mu.1 * mu.1, 2.0 * mu.0 * mu.1);
+    let mut scale = mu2.0.hypot(mu2.1);
+    let mut q = vec![(0.0, 0.0); n * n];
+    for i in 0..n {
+        let row = &s[(n + i) * w..(n + i + 1) * w];
+        for j in 0..n {
+            let (x, y) = (row[j], row[n + j]);
+            scale = scale.max(x.abs()).max(y.abs() * mu.0.hypot(mu.1));
+            q[i * n + j] = (-x - mu.0 * y, -mu.1 * y);
+        }
+        q[i * n + i].0 += mu2.0;
+        q[i * n + i].1 += mu2.1;
+    }
+    let x = crate::hqr::null_vector(q, n, scale);
+    let mut v = Vec::with_capacity(w);
+    v.extend_from_slice(&x);
+    v.extend(
+        x.iter()
+            .map(|&(a, b)| (mu.0 * a - mu.1 * b, mu.0 * b + mu.1 * a)),
+    );
+    normalised(v)
+}
+
+/// The mode of eigenvalue λ of the state matrix at speed V [m/s]: its shape from
+/// [`state_eigenvector`], its kind against the spectrum's scale `scale` (largest |λ| [1/s]).
+///
+/// # Errors
+/// [`VehicleError::InvalidSpeed`] for V ≤ 0 or non-finite.
+pub(crate) fn mode_of(
+    model: &Assembled,
+    speed: f64,
+    eigenvalue: Complex,
+    scale: f64,
+) -> Result<Mode> {
+    let mut s = Vec::new();
+    model.state_matrix_into(speed, &mut s)?;
+    let v = state_eigenvector(&s, model.dof(), eigenvalue);
+    Ok(Mode {
+        eigenvalue,
+        kind: classify(eigenvalue, scale),
+        shape: displacement_shape(&v, model.dof()),
+    })
 }
 
 /// Scale to unit 2-norm.
@@ -280,4 +347,65 @@ pub fn modes(model: &Assembled, speed: f64) -> Result<Vec<Mode>> {
         .collect();
     out.sort_by(|a, b| b.eigenvalue.0.total_cmp(&a.eigenvalue.0));
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::file;
+
+    /// Inverse iteration at an eigenvalue from the QR iteration: the residual is rounding of
+    /// ‖S‖ (up to 1e5 here at low speed, where B/V is large).
+    const RESIDUAL: f64 = 1e-9;
+    /// Two unit eigenvectors of one simple eigenvalue differ by a phase only.
+    const PARALLEL: f64 = 1e-8;
+
+    #[test]
+    fn second_order_eigenvectors_are_the_state_eigenvectors() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
+        ))
+        .expect("rig fixture");
+        let model = file::parse(&text, &[])
+            .expect("rig")
+            .model()
+            .expect("model")
+            .assemble();
+        let n = 2 * model.dof();
+        for speed in [0.5, 10.0, 38.0, 90.0] {
+            let mut s = Vec::new();
+            model
+                .state_matrix_into(speed, &mut s)
+                .expect("state matrix");
+            let norm = s.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            let pairs = Eigensolver::new(n, true)
+                .eigenpairs(&model, speed)
+                .expect("faer");
+            for (mu, reference) in pairs {
+                let v = state_eigenvector(&s, model.dof(), mu);
+                for i in 0..n {
+                    let (mut re, mut im) = (
+                        -mu.0 * v[i].0 + mu.1 * v[i].1,
+                        -mu.0 * v[i].1 - mu.1 * v[i].0,
+                    );
+                    for j in 0..n {
+                        re += s[i * n + j] * v[j].0;
+                        im += s[i * n + j] * v[j].1;
+                    }
+                    assert!(re.hypot(im) <= RESIDUAL * norm, "V = {speed}, λ = {mu:?}");
+                }
+                let (mut re, mut im) = (0.0, 0.0);
+                for (a, b) in reference.iter().zip(&v) {
+                    re += a.0 * b.0 + a.1 * b.1;
+                    im += a.0 * b.1 - a.1 * b.0;
+                }
+                assert!(
+                    1.0 - re.hypot(im) <= PARALLEL,
+                    "V = {speed}, λ = {mu:?}: |⟨v, v_faer⟩| = {}",
+                    re.hypot(im)
+                );
+            }
+        }
+    }
 }

@@ -1,10 +1,12 @@
 //! `raildyn bifurcation`: the describing-function bifurcation diagram of a vehicle file — λe(ŷ)
-//! from a Δr(y) table (`raildyn-contact`, harmonic linearisation), then the linear critical speed
-//! at each amplitude (`raildyn-vehicle`). Composition only: the physics is in the two crates.
+//! from wheel and rail profiles or a Δr(y) table (`raildyn-contact`, harmonic linearisation; the
+//! profile options are those of `raildyn conicity`), then the linear critical speed at each
+//! amplitude (`raildyn-vehicle`). Composition only: the physics is in the two crates.
 
+use super::conicity::DeltaRArgs;
 use anyhow::{Context, Result, anyhow};
 use clap::Args;
-use raildyn::contact::conicity::{ConicityMethod, DeltaRTable, conicity_curve};
+use raildyn::contact::conicity::{ConicityMethod, conicity_curve};
 use raildyn::format::significant;
 use raildyn::vehicle::{SearchOptions, bifurcation};
 use serde_json::json;
@@ -20,9 +22,9 @@ pub(crate) struct BifurcationArgs {
     /// Override a parameter, `section.key=value` in SI (repeatable).
     #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
     set: Vec<String>,
-    /// Rolling-radius difference table, CSV with header `y_mm,delta_r_mm`.
-    #[arg(long, value_name = "FILE.csv")]
-    rdf: PathBuf,
+    /// Profiles (as in `raildyn conicity`) or a Δr table.
+    #[command(flatten)]
+    source: DeltaRArgs,
     /// Amplitudes ŷ in mm: FROM:TO:STEP or a comma list.
     #[arg(long, value_name = "FROM:TO:STEP", default_value = "0.5:10:0.5")]
     amplitudes_mm: String,
@@ -40,11 +42,9 @@ pub(crate) struct BifurcationArgs {
 /// Run `raildyn bifurcation`.
 pub(crate) fn run(args: &BifurcationArgs) -> Result<String> {
     let vehicle = super::stability::load_vehicle(&args.vehicle, &args.set)?;
-    let rdf = std::fs::read_to_string(&args.rdf)
-        .with_context(|| format!("--rdf: cannot read {}", args.rdf.display()))?;
-    let table =
-        DeltaRTable::from_csv_mm(&rdf).map_err(|e| anyhow!("--rdf {}: {e}", args.rdf.display()))?;
     let amplitudes = super::conicity::amplitudes(&args.amplitudes_mm)?;
+    let largest = amplitudes.iter().copied().fold(0.0, f64::max);
+    let table = args.source.table(largest)?;
     let curve = conicity_curve(&table, &amplitudes, ConicityMethod::Harmonic)
         .map_err(|e| anyhow!("--amplitudes-mm: {e}"))?;
     let pairs: Vec<(f64, f64)> = curve
@@ -83,7 +83,7 @@ pub(crate) fn run(args: &BifurcationArgs) -> Result<String> {
             .with_context(|| format!("--plot: cannot write {}", path.display()))?;
     }
     if args.json {
-        let out = json!({
+        let mut out = json!({
             "vehicle": vehicle.name,
             "method": "harmonic",
             "branches": diagram.points.iter().map(|p| json!({
@@ -99,6 +99,9 @@ pub(crate) fn run(args: &BifurcationArgs) -> Result<String> {
             })),
             "flange_contact_mm": curve.flange_contact_amplitude.map(|a| a * 1e3),
         });
+        if !args.source.is_table() {
+            out["roll"] = json!(args.source.roll());
+        }
         return Ok(format!("{}\n", serde_json::to_string_pretty(&out)?));
     }
     let mut out = String::new();

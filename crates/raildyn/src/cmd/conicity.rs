@@ -18,9 +18,10 @@ const SWEEP_STEP: f64 = 1e-5;
 /// Margin of the sweep beyond the largest amplitude [m]: room for an off-centre motion.
 const SWEEP_MARGIN: f64 = 3e-3;
 
-/// Options of `raildyn conicity`.
+/// Where Δr(y) comes from: wheel and rail profiles (a rigid-contact sweep, `raildyn-contact`) or
+/// a table. Shared by `raildyn conicity` and `raildyn bifurcation`.
 #[derive(Args)]
-pub(crate) struct ConicityArgs {
+pub(crate) struct DeltaRArgs {
     /// Wheel profile (both wheels unless --right-wheel): `s1002` or a two-column file in mm.
     #[arg(long, value_name = "FILE|s1002", required_unless_present = "rdf")]
     wheel: Option<String>,
@@ -60,15 +61,23 @@ pub(crate) struct ConicityArgs {
     /// EN 15302 reference Δr functions) or `solved` (rigid wheelset rolling about its axle centre).
     #[arg(long, value_name = "neglected|solved", default_value = "neglected")]
     roll: String,
+    /// A Δr(y) table (CSV, header `y_mm,delta_r_mm`) instead of the profiles.
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["wheel", "right_wheel", "rail", "inclination"])]
+    rdf: Option<PathBuf>,
+}
+
+/// Options of `raildyn conicity`.
+#[derive(Args)]
+pub(crate) struct ConicityArgs {
+    /// Profiles or a Δr table.
+    #[command(flatten)]
+    source: DeltaRArgs,
     /// Amplitudes [mm]: start:stop:step (inclusive) or a comma list.
     #[arg(long, value_name = "LIST|A:B:STEP", default_value = "1:7:0.5")]
     amplitudes_mm: String,
     /// Method: en15302 (reference, kinematic motion), regression, harmonic (describing function).
     #[arg(long, value_name = "METHOD", default_value = "en15302")]
     method: String,
-    /// A Δr(y) table (CSV, header `y_mm,delta_r_mm`) instead of the profiles.
-    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["wheel", "right_wheel", "rail", "inclination"])]
-    rdf: Option<PathBuf>,
     /// Draw Δr(y) and tan γe(ŷ) side by side in this SVG file.
     #[arg(long, value_name = "FILE.svg")]
     plot: Option<PathBuf>,
@@ -145,7 +154,24 @@ pub(crate) fn amplitudes(text: &str) -> Result<Vec<f64>> {
     Ok(mm.iter().map(|a| a * 1e-3).collect())
 }
 
-fn table(args: &ConicityArgs, largest: f64) -> Result<DeltaRTable> {
+impl DeltaRArgs {
+    /// Whether Δr comes from a table (`--rdf`) rather than from profiles.
+    pub(crate) fn is_table(&self) -> bool {
+        self.rdf.is_some()
+    }
+
+    /// The roll model of the contact search, as given by `--roll`.
+    pub(crate) fn roll(&self) -> &str {
+        &self.roll
+    }
+
+    /// Δr(y): the `--rdf` table, or the profiles swept over ±(`largest` + margin) [m].
+    pub(crate) fn table(&self, largest: f64) -> Result<DeltaRTable> {
+        table(self, largest)
+    }
+}
+
+fn table(args: &DeltaRArgs, largest: f64) -> Result<DeltaRTable> {
     if let Some(path) = &args.rdf {
         return DeltaRTable::from_csv_mm(&read(path, "--rdf")?)
             .map_err(|e| anyhow!("--rdf {}: {e}", path.display()));
@@ -204,7 +230,7 @@ pub(crate) fn run(args: &ConicityArgs) -> Result<String> {
     })?;
     let amplitudes = amplitudes(&args.amplitudes_mm)?;
     let largest = amplitudes.iter().copied().fold(0.0, f64::max);
-    let table = table(args, largest)?;
+    let table = args.source.table(largest)?;
     let curve =
         conicity_curve(&table, &amplitudes, method).map_err(|e| anyhow!("--amplitudes-mm: {e}"))?;
     let flange_mm = curve.flange_contact_amplitude.map(millimetres);
@@ -225,8 +251,8 @@ pub(crate) fn run(args: &ConicityArgs) -> Result<String> {
             "points": points,
             "flange_contact_mm": flange_mm,
         });
-        if args.rdf.is_none() {
-            out["roll"] = json!(args.roll);
+        if !args.source.is_table() {
+            out["roll"] = json!(args.source.roll());
         }
         return Ok(format!("{}\n", serde_json::to_string_pretty(&out)?));
     }

@@ -362,6 +362,11 @@ impl CaseFile {
     }
 }
 
+/// The roll model of a conicity case without one: the library's default.
+fn default_roll() -> String {
+    "solved".to_owned()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -416,9 +421,4 @@ mod tests {
         let typo = one.replace("source", "sorce");
         assert!(matches!(parse(&typo), Err(ValidationError::Toml { .. })));
     }
-}
-
-/// The roll model of a conicity case without one: the library's default.
-fn default_roll() -> String {
-    "solved".to_owned()
 }
