@@ -556,19 +556,24 @@ mod tests {
                 a[j * n + 5] = 0.0;
             }
         }
-        let m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
-        let reference = sorted(
-            m.eigenvalues()
-                .unwrap()
-                .into_iter()
-                .map(|c| (c.re, c.im))
-                .collect(),
-        );
+        let reference = faer_reference(&a, n);
         let ours = sorted(eigenvalues_in_place(&mut a.clone(), n).unwrap());
         assert_eq!(ours.len(), n);
         for (x, y) in ours.iter().zip(&reference) {
             assert!((x.0 - y.0).hypot(x.1 - y.1) < AGREEMENT, "{x:?} vs {y:?}");
         }
+    }
+
+    /// faer's eigenvalues of the row-major n×n `a`, sorted.
+    fn faer_reference(a: &[f64], n: usize) -> Vec<(f64, f64)> {
+        let m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
+        sorted(
+            m.eigenvalues()
+                .unwrap()
+                .into_iter()
+                .map(|c| (c.re, c.im))
+                .collect(),
+        )
     }
 
     #[test]
@@ -583,14 +588,7 @@ mod tests {
         };
         for n in [1usize, 2, 3, 7, 14, 18, 34] {
             let a: Vec<f64> = (0..n * n).map(|_| next()).collect();
-            let m = faer::Mat::from_fn(n, n, |i, j| a[i * n + j]);
-            let reference = sorted(
-                m.eigenvalues()
-                    .unwrap()
-                    .into_iter()
-                    .map(|c| (c.re, c.im))
-                    .collect(),
-            );
+            let reference = faer_reference(&a, n);
             let mut work = a.clone();
             let ours = sorted(eigenvalues_in_place(&mut work, n).unwrap());
             let scale = reference.iter().fold(1.0_f64, |m, c| m.max(c.0.hypot(c.1)));
