@@ -23,7 +23,7 @@
 
 use crate::error::{CriteriaError, Result};
 use crate::filter::{Butterworth, FilterMode, block_samples};
-use crate::input::{Run, Side, WheelId};
+use crate::input::{Run, Side, WheelChannels, WheelId};
 use crate::limits::{Limit, VehicleKind, sum_y_limit, y_over_q_limit};
 use crate::stats::{QuantileMethod, SectionStatistics};
 use crate::window::{BlockLayout, Resampler, WindowSettings, Windowed};
@@ -160,15 +160,29 @@ pub struct Processed {
     pub wheelsets: Vec<WheelsetSeries>,
 }
 
-/// Reusable storage of the chain: the filter buffer of one wheelset, the resampling table and the
-/// window blocks. Processing many runs with one workspace avoids reallocating (and the operating
-/// system re-zeroing) hundreds of megabytes per run.
+/// Reusable storage of the chain: the forward-filtered signal of one wheelset, the block
+/// scratch of the backward pass, the resampling table, the window blocks and means, and the
+/// statistics' samples. Processing many runs with one
+/// workspace avoids reallocating (and the operating system re-zeroing) hundreds of megabytes per
+/// run.
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
     buffer: Vec<[f64; 4]>,
     resampler: Option<Resampler>,
-    sums: Vec<[f64; QUANTITIES]>,
-    firsts: Vec<[f64; QUANTITIES]>,
+    sums: Vec<[f64; LANES]>,
+    firsts: Vec<[f64; LANES]>,
+    /// The quantities at the samples of one block.
+    at_samples: Vec<[f64; LANES]>,
+    /// One block of the backward pass's output.
+    scratch: Vec<[f64; 4]>,
+    /// The window means of one wheelset, quantity by quantity.
+    means: Vec<f64>,
+    /// The window centres [m].
+    centres: Vec<f64>,
+    /// The defined means of one quantity in the section.
+    values: Vec<f64>,
+    /// Selection scratch of the statistics.
+    candidates: Vec<f64>,
 }
 
 impl Workspace {
@@ -181,20 +195,35 @@ impl Workspace {
 /// Quantities per wheelset: Y/Q (L, R), ΔQ/Q0 (L, R), Q (L, R), ΣY.
 const QUANTITIES: usize = 7;
 
-/// The seven quantities at one sample `[Y_L, Q_L, Y_R, Q_R]` (filtered).
+/// Lanes of a quantity vector: the seven quantities and one unused lane, so that the vector is
+/// four 128-bit registers.
+const LANES: usize = 8;
+
+/// The seven quantities at one sample `[Y_L, Q_L, Y_R, Q_R]` (filtered), in lanes 0–6.
 #[inline(always)]
-fn quantities(v: [f64; 4], q0: [f64; 2]) -> [f64; QUANTITIES] {
+fn quantities(v: [f64; 4], q0: [f64; 2]) -> [f64; LANES] {
     let [yl, ql, yr, qr] = v;
-    let ratio = |y: f64, q: f64| if q > 0.0 { y / q } else { f64::NAN };
-    let unloading = |q: f64, q0: f64| if q > 0.0 { (q0 - q) / q0 } else { 1.0 };
+    let lateral = [yl, -yr];
+    let vertical = [ql, qr];
+    // Both wheels' divisions side by side (one packed division each); the values for Q ≤ 0 are
+    // computed and then replaced.
+    let ratio: [f64; 2] = std::array::from_fn(|i| {
+        let r = lateral[i] / vertical[i];
+        if vertical[i] > 0.0 { r } else { f64::NAN }
+    });
+    let unloading: [f64; 2] = std::array::from_fn(|i| {
+        let u = (q0[i] - vertical[i]) / q0[i];
+        if vertical[i] > 0.0 { u } else { 1.0 }
+    });
     [
-        ratio(yl, ql),
-        ratio(-yr, qr),
-        unloading(ql, q0[0]),
-        unloading(qr, q0[1]),
+        ratio[0],
+        ratio[1],
+        unloading[0],
+        unloading[1],
         ql,
         qr,
         yl + yr,
+        0.0,
     ]
 }
 
@@ -211,11 +240,13 @@ pub fn process(run: &Run, settings: &Settings) -> Result<Processed> {
 ///
 /// # How it streams
 /// Per wheelset the four channels are filtered together in interleaved lanes. The forward pass
-/// fills and filters the (odd-extended) buffer block by block; the backward pass runs block by
-/// block from the end, and while a block is still in cache its grid points are interpolated,
-/// the seven quantities formed and added into blocks of g grid points (g = gcd of the window and
-/// step lengths in grid points). The windows are then summed from those blocks. Numerically
-/// this is the chain of the module documentation; only the order of additions differs.
+/// reads the channels (and their odd extensions) block by block into the filtered buffer; the
+/// backward pass runs block by block from the end into a block-sized scratch, and while a block
+/// is still in cache its seven quantities are formed at the samples, interpolated at the grid
+/// points and added into blocks of g grid points (g = gcd of the window and step lengths in grid
+/// points). The windows are then summed from those blocks, all seven quantities at once.
+/// Numerically this is the chain of the module documentation; only the order of additions
+/// differs.
 ///
 /// # Errors
 /// As [`process`].
@@ -224,173 +255,374 @@ pub fn process_with(
     run: &Run,
     settings: &Settings,
 ) -> Result<Processed> {
+    let chain = Chain::prepare(workspace, run, settings)?;
+    let mut wheels = Vec::new();
+    let mut wheelsets = Vec::new();
+    chain.run(workspace, run, settings, |pair, centres, _| {
+        let mut series: [Windowed; QUANTITIES] = std::array::from_fn(|k| Windowed {
+            centres: centres.to_vec(),
+            means: pair.lane(k).to_vec(),
+        });
+        let sum_y = std::mem::take(&mut series[SUM_Y]);
+        for (side, wheel) in [pair.left, pair.right].into_iter().enumerate() {
+            wheels.push(WheelSeries {
+                wheel: wheel.wheel,
+                static_load: wheel.static_load,
+                y_over_q: std::mem::take(&mut series[Y_OVER_Q + side]),
+                delta_q_over_q0: std::mem::take(&mut series[DELTA_Q + side]),
+                q: std::mem::take(&mut series[VERTICAL + side]),
+                lift_events: pair.lifts[side].events,
+                lifted_samples: pair.lifts[side].samples,
+            });
+        }
+        wheelsets.push(WheelsetSeries {
+            wheelset: pair.left.wheel.wheelset,
+            static_load: pair.left.static_load + pair.right.static_load,
+            sum_y,
+        });
+        Ok(())
+    })?;
+    Ok(Processed {
+        filter: chain.filter,
+        wheels,
+        wheelsets,
+    })
+}
+
+/// The filtered quantities of one wheel at every sample, before the distance windows: what the
+/// 2 m means average, for drawing against [`Sampling::distance`](crate::Sampling::distance).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelSamples {
+    /// The wheel.
+    pub wheel: WheelId,
+    /// Y/Q [-] from the filtered Y and Q, sample by sample (field-side sign; NaN where Q_f ≤ 0).
+    pub y_over_q: Vec<f64>,
+    /// ΔQ/Q0 = (Q0 − Q_f)/Q0 [-], sample by sample (1 where Q_f ≤ 0).
+    pub delta_q_over_q0: Vec<f64>,
+}
+
+/// The filtered Y/Q and ΔQ/Q0 of every wheel at every sample, with the filter and formulas of
+/// the chain ([`process`] averages exactly these values over the windows), in the order of
+/// [`Run::wheels`].
+///
+/// # Errors
+/// As [`process`].
+///
+/// # Examples
+/// ```
+/// use raildyn_criteria::{Run, Sampling, Settings, WheelChannels, WheelId, filtered_samples};
+///
+/// let n = 2_000;
+/// let sampling = Sampling::time_at_speed(n, 1000.0, 20.0, 0.0)?;
+/// let wheel = |name: &str| -> Result<WheelChannels, raildyn_criteria::CriteriaError> {
+///     Ok(WheelChannels {
+///         wheel: WheelId::parse(name)?,
+///         lateral: vec![15e3; n],
+///         vertical: vec![60e3; n],
+///         static_load: 60e3,
+///     })
+/// };
+/// let run = Run::new(sampling, vec![wheel("1L")?, wheel("1R")?])?;
+/// let samples = filtered_samples(&run, &Settings::default())?;
+/// assert_eq!(samples[0].y_over_q.len(), n);
+/// assert!((samples[0].y_over_q[500] - 0.25).abs() < 1e-12);
+/// assert!((samples[1].y_over_q[500] + 0.25).abs() < 1e-12);
+/// # Ok::<(), raildyn_criteria::CriteriaError>(())
+/// ```
+pub fn filtered_samples(run: &Run, settings: &Settings) -> Result<Vec<WheelSamples>> {
     let filter = Butterworth::new(
         settings.order,
         settings.cutoff,
         run.sampling().sample_rate(),
     )?;
     let n = run.sampling().len();
-    let needed = match settings.mode {
-        FilterMode::ZeroPhase => filter.padding() + 1,
-        FilterMode::Causal => 1,
-    };
-    if n < needed.max(2) {
-        return Err(CriteriaError::SignalTooShort {
-            samples: n,
-            needed: needed.max(2),
-        });
-    }
-    let resampler = match workspace.resampler.take() {
-        Some(mut r) => {
-            r.rebuild(run.sampling().distance(), settings.window.grid())?;
-            r
-        }
-        None => Resampler::new(run.sampling().distance(), settings.window.grid())?,
-    };
-    let layout = BlockLayout::new(resampler.first_index(), resampler.len(), &settings.window);
-    let pad = match settings.mode {
-        FilterMode::ZeroPhase => filter.padding(),
-        FilterMode::Causal => 0,
-    };
-    let m = n + 2 * pad;
-    let block = block_samples::<4>();
-    let mut wheels = Vec::new();
-    let mut wheelsets = Vec::new();
-    // Wheels are sorted with complete wheelsets: pairs (L, R).
+    let mut out = Vec::with_capacity(run.wheels().len());
     for pair in run.wheels().chunks_exact(2) {
         let (left, right) = (&pair[0], &pair[1]);
-        let channels = [
+        let channels: [&[f64]; 4] = [
             &left.lateral,
             &left.vertical,
             &right.lateral,
             &right.vertical,
         ];
-        // Extended sample e (scipy odd extension): 2·x0 − x[pad − e], x[e − pad], 2·x_{n−1} − ….
-        let extended = |e: usize| -> [f64; 4] {
-            std::array::from_fn(|l| {
-                let x = channels[l];
-                if e < pad {
-                    2.0 * x[0] - x[pad - e]
-                } else if e < pad + n {
-                    x[e - pad]
-                } else {
-                    2.0 * x[n - 1] - x[n - 2 - (e - pad - n)]
-                }
-            })
+        let mut filtered: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
+        filter.apply_lanes(channels, &mut filtered, settings.mode)?;
+        let q0 = [left.static_load, right.static_load];
+        let at: Vec<[f64; LANES]> = (0..n)
+            .map(|i| quantities(std::array::from_fn(|l| filtered[l][i]), q0))
+            .collect();
+        for (side, wheel) in [left, right].into_iter().enumerate() {
+            out.push(WheelSamples {
+                wheel: wheel.wheel,
+                y_over_q: at.iter().map(|v| v[Y_OVER_Q + side]).collect(),
+                delta_q_over_q0: at.iter().map(|v| v[DELTA_Q + side]).collect(),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// Lane of the left wheel's Y/Q in a quantity vector (the right wheel's is the next).
+const Y_OVER_Q: usize = 0;
+/// Lane of the left wheel's ΔQ/Q0 (the right wheel's is the next).
+const DELTA_Q: usize = 2;
+/// Lane of the left wheel's Q (the right wheel's is the next).
+const VERTICAL: usize = 4;
+/// Lane of the wheelset's ΣY.
+const SUM_Y: usize = 6;
+
+/// The window means of one wheelset as the chain produces them.
+struct PairWindows<'a> {
+    left: &'a WheelChannels,
+    right: &'a WheelChannels,
+    lifts: [Lifts; 2],
+    /// Window i's quantity k ([`Y_OVER_Q`], [`DELTA_Q`], [`VERTICAL`], [`SUM_Y`]) is
+    /// `means[k·windows + i]`.
+    means: &'a [f64],
+    /// Number of windows.
+    windows: usize,
+}
+
+impl PairWindows<'_> {
+    /// The window means of quantity k.
+    fn lane(&self, k: usize) -> &[f64] {
+        &self.means[k * self.windows..(k + 1) * self.windows]
+    }
+}
+
+/// The checked set-up of the chain for one run: the filter, the grid's blocks and the window
+/// centres (in the workspace).
+struct Chain {
+    filter: Butterworth,
+    layout: BlockLayout,
+}
+
+impl Chain {
+    /// Design the filter, check the length, build the resampling table and the window centres.
+    fn prepare(workspace: &mut Workspace, run: &Run, settings: &Settings) -> Result<Self> {
+        let filter = Butterworth::new(
+            settings.order,
+            settings.cutoff,
+            run.sampling().sample_rate(),
+        )?;
+        let n = run.sampling().len();
+        let needed = match settings.mode {
+            FilterMode::ZeroPhase => filter.padding() + 1,
+            FilterMode::Causal => 1,
         };
-        let buffer = &mut workspace.buffer;
-        buffer.resize(m, [0.0; 4]);
-        let mut state = filter.initial_state(extended(0));
-        for c0 in (0..m).step_by(block) {
-            let c1 = (c0 + block).min(m);
-            let chunk = &mut buffer[c0..c1];
-            if c0 >= pad && c1 <= pad + n {
-                for l in 0..4 {
-                    for (v, x) in chunk.iter_mut().zip(&channels[l][c0 - pad..c1 - pad]) {
-                        v[l] = *x;
+        if n < needed.max(2) {
+            return Err(CriteriaError::SignalTooShort {
+                samples: n,
+                needed: needed.max(2),
+            });
+        }
+        let distance = run.sampling().distance();
+        let resampler = match workspace.resampler.take() {
+            Some(mut r) => {
+                r.rebuild(distance, settings.window.grid())?;
+                r
+            }
+            None => Resampler::new(distance, settings.window.grid())?,
+        };
+        let layout = BlockLayout::new(resampler.first_index(), resampler.len(), &settings.window);
+        layout.centres(&settings.window, &mut workspace.centres);
+        workspace.resampler = Some(resampler);
+        Ok(Self { filter, layout })
+    }
+
+    /// Run the chain wheelset by wheelset, handing each wheelset's window means, the window
+    /// centres and the statistics' scratch (values, candidates) to `each`.
+    fn run(
+        &self,
+        workspace: &mut Workspace,
+        run: &Run,
+        settings: &Settings,
+        mut each: impl FnMut(PairWindows<'_>, &[f64], &mut StatisticsScratch<'_>) -> Result<()>,
+    ) -> Result<()> {
+        let Workspace {
+            buffer,
+            resampler,
+            sums,
+            firsts,
+            at_samples,
+            scratch,
+            means,
+            centres,
+            values,
+            candidates,
+        } = workspace;
+        let Some(resampler) = resampler.as_ref() else {
+            return Ok(());
+        };
+        let filter = &self.filter;
+        let layout = self.layout;
+        let n = run.sampling().len();
+        let pad = match settings.mode {
+            FilterMode::ZeroPhase => filter.padding(),
+            FilterMode::Causal => 0,
+        };
+        let m = n + 2 * pad;
+        let block = block_samples::<4>();
+        // Wheels are sorted with complete wheelsets: pairs (L, R).
+        for pair in run.wheels().chunks_exact(2) {
+            let (left, right) = (&pair[0], &pair[1]);
+            let channels: [&[f64]; 4] = [
+                &left.lateral,
+                &left.vertical,
+                &right.lateral,
+                &right.vertical,
+            ];
+            // Extended sample e (scipy odd extension): 2·x0 − x[pad − e], x[e − pad], 2·x_{n−1} − ….
+            let extended = |e: usize| -> [f64; 4] {
+                std::array::from_fn(|l| {
+                    let x = channels[l];
+                    if e < pad {
+                        2.0 * x[0] - x[pad - e]
+                    } else if e < pad + n {
+                        x[e - pad]
+                    } else {
+                        2.0 * x[n - 1] - x[n - 2 - (e - pad - n)]
                     }
-                }
-            } else {
-                for (e, v) in (c0..c1).zip(chunk.iter_mut()) {
-                    *v = extended(e);
+                })
+            };
+            buffer.resize(m, [0.0; 4]);
+            let mut state = filter.initial_state(extended(0));
+            for c0 in (0..m).step_by(block) {
+                let c1 = (c0 + block).min(m);
+                let chunk = &mut buffer[c0..c1];
+                if c0 >= pad && c1 <= pad + n {
+                    // Inside the data: the filter reads the four channels directly.
+                    let inputs = channels.map(|x| &x[c0 - pad..c1 - pad]);
+                    filter.run_chunk_from(&mut state, inputs, chunk);
+                } else {
+                    for (e, v) in (c0..c1).zip(chunk.iter_mut()) {
+                        *v = extended(e);
+                    }
+                    filter.run_chunk(&mut state, chunk, false);
                 }
             }
-            filter.run_chunk(&mut state, chunk, false);
-        }
-        let sums = &mut workspace.sums;
-        let firsts = &mut workspace.firsts;
-        sums.clear();
-        sums.resize(layout.blocks, [0.0; QUANTITIES]);
-        firsts.clear();
-        firsts.resize(layout.blocks, [f64::NAN; QUANTITIES]);
-        let q0 = [left.static_load, right.static_load];
-        let mut lifts = [Lifts::default(); 2];
-        // Consume samples [lo, hi) (their final values, and sample hi's, are in the buffer).
-        let mut consume = |buffer: &[[f64; 4]], lo: usize, hi: usize| {
-            let samples = &buffer[pad..pad + n];
-            for j in lo..hi {
-                let v = samples[j];
-                let next = samples.get(j + 1);
-                for (side, lift) in lifts.iter_mut().enumerate() {
-                    let q = v[2 * side + 1];
-                    if q <= 0.0 {
-                        lift.samples += 1;
-                        // A run of lifted samples is counted at its last sample.
-                        if next.is_none_or(|w| w[2 * side + 1] > 0.0) {
-                            lift.events += 1;
+            sums.clear();
+            sums.resize(layout.blocks, [0.0; LANES]);
+            firsts.clear();
+            firsts.resize(layout.blocks, [f64::NAN; LANES]);
+            let q0 = [left.static_load, right.static_load];
+            let mut lifts = [Lifts::default(); 2];
+            // Consume samples [lo, hi): `block_samples[i]` is the final value of sample lo + i, for
+            // samples lo ..= hi (sample hi, where it exists, is the next block's first).
+            let mut consume = |block_samples: &[[f64; 4]], lo: usize, hi: usize| {
+                let own = &block_samples[..hi - lo];
+                // The quantities at samples lo ..= hi (each once), then at the grid points.
+                // The same pass notes whether any Q ≤ 0 (lift is rare, and the loop is bound by
+                // its divisions, so the test costs nothing).
+                let mut suspect = false;
+                at_samples.clear();
+                at_samples.extend(block_samples.iter().map(|&v| {
+                    suspect |= (v[1] <= 0.0) | (v[3] <= 0.0);
+                    quantities(v, q0)
+                }));
+                // Lifted samples, and lift events counted at the last sample of each run of
+                // lifted samples.
+                if suspect {
+                    for (side, lift) in lifts.iter_mut().enumerate() {
+                        for (i, here) in own.iter().enumerate() {
+                            let next = block_samples.get(i + 1).copied().unwrap_or([1.0; 4]);
+                            let lifted = here[2 * side + 1] <= 0.0;
+                            lift.samples += usize::from(lifted);
+                            lift.events += usize::from(lifted && next[2 * side + 1] > 0.0);
                         }
                     }
                 }
-            }
-            let g_lo = resampler.interval.partition_point(|&j| (j as usize) < lo);
-            let g_hi = resampler.interval.partition_point(|&j| (j as usize) < hi);
-            let (mut b, mut offset) = layout.locate(resampler.first_index() + g_lo as i64);
-            for g in g_lo..g_hi {
-                let j = resampler.interval[g] as usize;
-                let w = resampler.weight[g];
-                let a = quantities(samples[j], q0);
-                let c = quantities(samples[j + 1], q0);
-                let values: [f64; QUANTITIES] = std::array::from_fn(|k| a[k] + w * (c[k] - a[k]));
-                if offset == 0 {
-                    firsts[b] = values;
+                let g_lo = resampler.interval.partition_point(|&j| (j as usize) < lo);
+                let g_hi = resampler.interval.partition_point(|&j| (j as usize) < hi);
+                if g_lo == g_hi {
+                    return;
                 }
-                for (s, v) in sums[b].iter_mut().zip(values) {
-                    *s += v;
-                }
-                offset += 1;
-                if offset == layout.size {
-                    offset = 0;
-                    b += 1;
-                }
-            }
-        };
-        match settings.mode {
-            FilterMode::Causal => consume(buffer, 0, n),
-            FilterMode::ZeroPhase => {
-                let mut state = filter.initial_state(buffer[m - 1]);
-                let mut c1 = m;
-                while c1 > 0 {
-                    let c0 = c1.saturating_sub(block);
-                    filter.run_chunk(&mut state, &mut buffer[c0..c1], true);
-                    // Samples whose extended index is in [c0, c1), clipped to the data.
-                    let lo = c0.saturating_sub(pad).min(n);
-                    let hi = c1.saturating_sub(pad).min(n);
-                    if lo < hi {
-                        consume(buffer, lo, hi);
+                let (mut b, mut offset) = layout.locate(resampler.first_index() + g_lo as i64);
+                let mut sum = [0.0; LANES];
+                let grid = resampler.interval[g_lo..g_hi]
+                    .iter()
+                    .zip(&resampler.weight[g_lo..g_hi]);
+                for (&j, &w) in grid {
+                    let j = j as usize - lo;
+                    let (a, c) = (at_samples[j], at_samples[j + 1]);
+                    let values: [f64; LANES] = std::array::from_fn(|k| a[k] + w * (c[k] - a[k]));
+                    if offset == 0 {
+                        firsts[b] = values;
                     }
-                    c1 = c0;
+                    for (s, v) in sum.iter_mut().zip(values) {
+                        *s += v;
+                    }
+                    offset += 1;
+                    if offset == layout.size {
+                        for (s, v) in sums[b].iter_mut().zip(sum) {
+                            *s += v;
+                        }
+                        sum = [0.0; LANES];
+                        offset = 0;
+                        b += 1;
+                    }
+                }
+                if offset != 0 {
+                    for (s, v) in sums[b].iter_mut().zip(sum) {
+                        *s += v;
+                    }
+                }
+            };
+            match settings.mode {
+                FilterMode::Causal => {
+                    for lo in (0..n).step_by(block) {
+                        let hi = (lo + block).min(n);
+                        consume(&buffer[lo..(hi + 1).min(n)], lo, hi);
+                    }
+                }
+                FilterMode::ZeroPhase => {
+                    // Backward block by block from the end, into a block-sized scratch (the big
+                    // buffer is only read, so its cache lines are never written back), one more
+                    // slot holding the first output of the block after.
+                    scratch.clear();
+                    scratch.resize(block + 1, [0.0; 4]);
+                    let mut state = filter.initial_state(buffer[m - 1]);
+                    let mut c1 = m;
+                    while c1 > 0 {
+                        let c0 = c1.saturating_sub(block);
+                        let len = c1 - c0;
+                        let carry = scratch[0];
+                        filter.run_chunk_into(&mut state, &buffer[c0..c1], &mut scratch[..len]);
+                        scratch[len] = carry;
+                        // Samples whose extended index is in [c0, c1), clipped to the data.
+                        let lo = c0.saturating_sub(pad).min(n);
+                        let hi = c1.saturating_sub(pad).min(n);
+                        if lo < hi {
+                            let end = (hi + 1).min(n);
+                            consume(&scratch[lo + pad - c0..end + pad - c0], lo, hi);
+                        }
+                        c1 = c0;
+                    }
                 }
             }
+            let windows = layout.window_means(sums, firsts, &settings.window, means);
+            debug_assert_eq!(right.wheel.side, Side::Right);
+            let windows = PairWindows {
+                left,
+                right,
+                lifts,
+                means,
+                windows,
+            };
+            let mut statistics = StatisticsScratch {
+                values: &mut *values,
+                candidates: &mut *candidates,
+            };
+            each(windows, centres, &mut statistics)?;
         }
-        let series = |k: usize| {
-            let mut w = Windowed::default();
-            layout.windows(sums, firsts, k, &settings.window, &mut w);
-            w
-        };
-        for (side, w) in [left, right].into_iter().enumerate() {
-            wheels.push(WheelSeries {
-                wheel: w.wheel,
-                static_load: w.static_load,
-                y_over_q: series(side),
-                delta_q_over_q0: series(2 + side),
-                q: series(4 + side),
-                lift_events: lifts[side].events,
-                lifted_samples: lifts[side].samples,
-            });
-        }
-        debug_assert_eq!(right.wheel.side, Side::Right);
-        wheelsets.push(WheelsetSeries {
-            wheelset: left.wheel.wheelset,
-            static_load: left.static_load + right.static_load,
-            sum_y: series(6),
-        });
+        Ok(())
     }
-    workspace.resampler = Some(resampler);
-    Ok(Processed {
-        filter,
-        wheels,
-        wheelsets,
-    })
+}
+
+/// The statistics' reusable samples.
+struct StatisticsScratch<'a> {
+    values: &'a mut Vec<f64>,
+    candidates: &'a mut Vec<f64>,
 }
 
 /// Lift counts of one wheel.
@@ -462,37 +694,25 @@ pub struct Assessment {
     pub passed: bool,
 }
 
-/// The windows of `w` whose centre is in `[from, to]`: their defined means and how many were
-/// undefined.
-fn in_section(w: &Windowed, from: f64, to: f64) -> (Vec<f64>, usize) {
-    let mut values = Vec::new();
-    let mut excluded = 0;
-    for (c, m) in w.centres.iter().zip(&w.means) {
-        if *c >= from && *c <= to {
-            if m.is_nan() {
-                excluded += 1;
-            } else {
-                values.push(*m);
-            }
-        }
-    }
-    (values, excluded)
-}
-
+/// One quantity's statistics over the window `means` of the section, its limit and the
+/// verdict; windows with an undefined mean are left out and counted.
 fn assessed(
-    w: &Windowed,
-    section: (f64, f64),
+    means: &[f64],
     method: QuantileMethod,
     what: &'static str,
     limit: Option<Limit>,
     two_sided: bool,
+    scratch: &mut StatisticsScratch<'_>,
 ) -> Result<Assessed> {
-    let (mut values, excluded_windows) = in_section(w, section.0, section.1);
+    let values = &mut *scratch.values;
+    values.clear();
+    values.extend(means.iter().copied().filter(|v| !v.is_nan()));
+    let excluded_windows = means.len() - values.len();
     if values.is_empty() {
         return Err(CriteriaError::EmptySample(what));
     }
     // Window means of finite samples are finite or NaN, and NaN ones are left out.
-    let statistics = SectionStatistics::from_scratch(&mut values, method);
+    let statistics = SectionStatistics::from_sample(values, method, scratch.candidates);
     let value = if two_sided {
         statistics.p99_85.abs().max(statistics.p0_15.abs())
     } else {
@@ -554,12 +774,8 @@ pub fn assess_with(
     run: &Run,
     settings: &Settings,
 ) -> Result<Assessment> {
-    let processed = process_with(workspace, run, settings)?;
-    let centres = processed
-        .wheelsets
-        .first()
-        .map(|w| w.sum_y.centres.as_slice())
-        .unwrap_or_default();
+    let chain = Chain::prepare(workspace, run, settings)?;
+    let centres = &workspace.centres;
     let (first, last) = match (centres.first(), centres.last()) {
         (Some(&a), Some(&b)) => (a, b),
         _ => {
@@ -579,7 +795,10 @@ pub fn assess_with(
             last,
         });
     }
-    let windows = centres.iter().filter(|c| **c >= from && **c <= to).count();
+    // The centres increase: the section's windows are one run of indices.
+    let begin = centres.partition_point(|c| *c < from);
+    let end = centres.partition_point(|c| *c <= to);
+    let windows = end.saturating_sub(begin);
     if windows == 0 {
         return Err(CriteriaError::SectionOutsideData {
             from,
@@ -591,46 +810,63 @@ pub fn assess_with(
     let method = settings.quantile;
     let mut passed = true;
     let mut wheels = Vec::new();
-    for w in &processed.wheels {
-        let y_over_q = assessed(
-            &w.y_over_q,
-            section,
-            method,
-            "Y/Q",
-            Some(settings.y_over_q_limit),
-            false,
-        )?;
-        let delta_q_over_q0 = assessed(
-            &w.delta_q_over_q0,
-            section,
-            method,
-            "ΔQ/Q0",
-            settings.delta_q_limit,
-            false,
-        )?;
-        let q = assessed(&w.q, section, method, "Q", None, false)?;
-        passed &= y_over_q.passed != Some(false) && delta_q_over_q0.passed != Some(false);
-        wheels.push(WheelAssessment {
-            wheel: w.wheel,
-            static_load: w.static_load,
-            y_over_q,
-            delta_q_over_q0,
-            q,
-            lift_events: w.lift_events,
-            lifted_samples: w.lifted_samples,
-        });
-    }
     let mut wheelsets = Vec::new();
-    for ws in &processed.wheelsets {
-        let limit = sum_y_limit(ws.static_load, settings.vehicle_kind)?;
-        let sum_y = assessed(&ws.sum_y, section, method, "ΣY", Some(limit), true)?;
+    chain.run(workspace, run, settings, |pair, _, scratch| {
+        let section_means = |k: usize| &pair.lane(k)[begin..end];
+        for (side, w) in [pair.left, pair.right].into_iter().enumerate() {
+            let y_over_q = assessed(
+                section_means(Y_OVER_Q + side),
+                method,
+                "Y/Q",
+                Some(settings.y_over_q_limit),
+                false,
+                scratch,
+            )?;
+            let delta_q_over_q0 = assessed(
+                section_means(DELTA_Q + side),
+                method,
+                "ΔQ/Q0",
+                settings.delta_q_limit,
+                false,
+                scratch,
+            )?;
+            let q = assessed(
+                section_means(VERTICAL + side),
+                method,
+                "Q",
+                None,
+                false,
+                scratch,
+            )?;
+            passed &= y_over_q.passed != Some(false) && delta_q_over_q0.passed != Some(false);
+            wheels.push(WheelAssessment {
+                wheel: w.wheel,
+                static_load: w.static_load,
+                y_over_q,
+                delta_q_over_q0,
+                q,
+                lift_events: pair.lifts[side].events,
+                lifted_samples: pair.lifts[side].samples,
+            });
+        }
+        let static_load = pair.left.static_load + pair.right.static_load;
+        let limit = sum_y_limit(static_load, settings.vehicle_kind)?;
+        let sum_y = assessed(
+            section_means(SUM_Y),
+            method,
+            "ΣY",
+            Some(limit),
+            true,
+            scratch,
+        )?;
         passed &= sum_y.passed != Some(false);
         wheelsets.push(WheelsetAssessment {
-            wheelset: ws.wheelset,
-            static_load: ws.static_load,
+            wheelset: pair.left.wheel.wheelset,
+            static_load,
             sum_y,
         });
-    }
+        Ok(())
+    })?;
     Ok(Assessment {
         section,
         windows,

@@ -26,6 +26,17 @@
 //! (2·x₀ − x reflected), each pass starting from the steady state of a step of the first value
 //! (scipy `sosfilt_zi`); the result has the squared magnitude response |H|² and no phase shift.
 //!
+//! ## How it runs
+//! The recursion is latency-bound, so the kernels overlap independent recursions: the channels
+//! of a wheelset run in interleaved lanes (`[f64; 4]` per sample: two 128-bit registers, the
+//! SSE2 baseline of x86-64), and the sections run in fused pairs, sample by sample, so that the
+//! second section's recursion overlaps the first's. Every section of an even-order Butterworth
+//! low-pass has the binomial numerator b0·(1 + z⁻¹)² (scipy's zeros are exactly −1), for which
+//! b0·x is formed once: b1·x = 2·(b0·x) and b2·x = b0·x hold exactly, so the kernels give
+//! bit for bit what the plain recursion gives (`fused_kernels_equal_the_plain_recursion`). The
+//! samples are walked block by block, in cache; the chain reads its input channels directly in
+//! the forward pass and writes the backward pass into a block-sized scratch.
+//!
 //! ## References
 //! - S. Butterworth (1930), "On the theory of filter amplifiers", *Wireless Engineer* 7.
 //! - A. V. Oppenheim, R. W. Schafer, *Discrete-Time Signal Processing*, 3rd ed., §7.1 (bilinear
@@ -345,9 +356,9 @@ impl Butterworth {
     /// One pass of all sections over `buffer`, in place, forward or backward, starting from the
     /// steady state of `level`.
     ///
-    /// The buffer is walked in cache-sized blocks; within a block each section runs over all
-    /// samples before the next, so that one section's two state values per lane and its five
-    /// coefficients stay in registers, and the lanes' recursions overlap.
+    /// The buffer is walked in cache-sized blocks; within a block the sections run in fused
+    /// pairs over all samples, so that two sections' state per lane and their coefficients stay
+    /// in registers, and the lanes' and sections' recursions overlap.
     fn pass<const L: usize>(&self, buffer: &mut [[f64; L]], level: [f64; L], backward: bool) {
         let mut state = self.initial_state(level);
         let block = block_samples::<L>();
@@ -383,24 +394,134 @@ impl Butterworth {
         chunk: &mut [[f64; L]],
         backward: bool,
     ) {
-        // Two sections (orders 3 and 4, EN 14363's) run sample by sample together, so that their
-        // recursions overlap; other orders section by section.
-        if let ([s1, s2], [z1, z2]) = (self.sections.as_slice(), &mut *state) {
+        for (sections, z) in self.sections.chunks(2).zip(state.chunks_mut(2)) {
             if backward {
-                two_sections(s1, s2, z1, z2, chunk.iter_mut().rev());
+                section_pair(sections, z, chunk.iter_mut().rev().map(in_place));
             } else {
-                two_sections(s1, s2, z1, z2, chunk.iter_mut());
-            }
-            return;
-        }
-        for (s, z) in self.sections.iter().zip(state.iter_mut()) {
-            if backward {
-                section(s, z, chunk.iter_mut().rev());
-            } else {
-                section(s, z, chunk.iter_mut());
+                section_pair(sections, z, chunk.iter_mut().map(in_place));
             }
         }
     }
+
+    /// All sections backward over one block, from `source` into `target` (of equal length):
+    /// [`run_chunk`](Self::run_chunk) backward on a copy of `source`, without the copy, and
+    /// without writing to `source`.
+    pub(crate) fn run_chunk_into<const L: usize>(
+        &self,
+        state: &mut [[[f64; L]; 2]],
+        source: &[[f64; L]],
+        target: &mut [[f64; L]],
+    ) {
+        let mut pairs = self.sections.chunks(2).zip(state.chunks_mut(2));
+        if let Some((sections, z)) = pairs.next() {
+            let samples = target.iter_mut().zip(source).rev().map(|(v, x)| (v, *x));
+            section_pair(sections, z, samples);
+        }
+        for (sections, z) in pairs {
+            section_pair(sections, z, target.iter_mut().rev().map(in_place));
+        }
+    }
+
+    /// All sections forward over one block whose input is `L` separate channels:
+    /// `chunk[i][l]` receives the filtered `inputs[l][i]` (the channels are read in the first
+    /// section pair's loop, without an interleaving copy). Same arithmetic as
+    /// [`run_chunk`](Self::run_chunk) on the interleaved samples.
+    pub(crate) fn run_chunk_from<const L: usize>(
+        &self,
+        state: &mut [[[f64; L]; 2]],
+        inputs: [&[f64]; L],
+        chunk: &mut [[f64; L]],
+    ) {
+        let len = chunk.len();
+        let inputs = inputs.map(|x| &x[..len]);
+        let mut pairs = self.sections.chunks(2).zip(state.chunks_mut(2));
+        if let Some((sections, z)) = pairs.next() {
+            let gathered = chunk
+                .iter_mut()
+                .enumerate()
+                .map(|(i, v)| (v, std::array::from_fn(|l| inputs[l][i])));
+            section_pair(sections, z, gathered);
+        }
+        for (sections, z) in pairs {
+            section_pair(sections, z, chunk.iter_mut().map(in_place));
+        }
+    }
+}
+
+/// A sample filtered in place: its slot and its current value.
+#[inline(always)]
+fn in_place<const L: usize>(v: &mut [f64; L]) -> (&mut [f64; L], [f64; L]) {
+    let x = *v;
+    (v, x)
+}
+
+/// Whether a section's numerator is b0·(1 + z⁻¹)², b = [b0, 2·b0, b0] exactly: every section of a
+/// Butterworth low-pass of even order (its zeros are all at z = −1, scipy's `np.poly` gives
+/// [1, 2, 1] exactly and the gain scales one row).
+fn binomial(s: &Section) -> bool {
+    // Exact identity of the bits: the kernel's rewriting is exact only then.
+    s[1].to_bits() == (2.0 * s[0]).to_bits() && s[2].to_bits() == s[0].to_bits()
+}
+
+/// One or two consecutive sections over a run of samples `(output, input)`, the state of both in
+/// registers so that their recursions overlap. A binomial numerator (see [`binomial`]) takes the
+/// kernel that forms b0·x once: b1·x = 2·(b0·x) and b2·x = b0·x hold exactly in binary floating
+/// point, so every kernel gives bit for bit what [`section`] gives.
+#[inline(always)]
+fn section_pair<'a, const L: usize>(
+    sections: &[Section],
+    state: &mut [[[f64; L]; 2]],
+    samples: impl Iterator<Item = (&'a mut [f64; L], [f64; L])>,
+) {
+    match (sections, state) {
+        ([s1, s2], [z1, z2]) => {
+            if binomial(s1) && binomial(s2) {
+                if s2[0].to_bits() == 1.0_f64.to_bits() {
+                    two_binomial::<L, true>(s1, s2, z1, z2, samples);
+                } else {
+                    two_binomial::<L, false>(s1, s2, z1, z2, samples);
+                }
+            } else {
+                two_sections(s1, s2, z1, z2, samples);
+            }
+        }
+        ([s], [z]) => section(s, z, samples),
+        _ => {}
+    }
+}
+
+/// Two sections with binomial numerators in sequence (see [`binomial`]); with `UNIT` the second
+/// has b0 = 1 (scipy puts the gain in the first section), so its b0·y is y itself.
+/// ```text
+/// t = b0·x,  y = t + z0,  z0 ← (2t + z1) − a1·y,  z1 ← t − a2·y
+/// ```
+#[inline(always)]
+fn two_binomial<'a, const L: usize, const UNIT: bool>(
+    s1: &Section,
+    s2: &Section,
+    z1: &mut [[f64; L]; 2],
+    z2: &mut [[f64; L]; 2],
+    samples: impl Iterator<Item = (&'a mut [f64; L], [f64; L])>,
+) {
+    let [b0, _, _, _, a1, a2] = *s1;
+    let [c0, _, _, _, d1, d2] = *s2;
+    let [mut p0, mut p1] = *z1;
+    let [mut q0, mut q1] = *z2;
+    for (out, x) in samples {
+        for l in 0..L {
+            let t = b0 * x[l];
+            let y = t + p0[l];
+            p0[l] = ((t + t) + p1[l]) - a1 * y;
+            p1[l] = t - a2 * y;
+            let r = if UNIT { y } else { c0 * y };
+            let u = r + q0[l];
+            q0[l] = ((r + r) + q1[l]) - d1 * u;
+            q1[l] = r - d2 * u;
+            out[l] = u;
+        }
+    }
+    *z1 = [p0, p1];
+    *z2 = [q0, q1];
 }
 
 /// Two sections in sequence over a run of samples, the state of both in registers: the same
@@ -411,22 +532,22 @@ fn two_sections<'a, const L: usize>(
     s2: &Section,
     z1: &mut [[f64; L]; 2],
     z2: &mut [[f64; L]; 2],
-    samples: impl Iterator<Item = &'a mut [f64; L]>,
+    samples: impl Iterator<Item = (&'a mut [f64; L], [f64; L])>,
 ) {
     let [b0, b1, b2, _, a1, a2] = *s1;
     let [c0, c1, c2, _, d1, d2] = *s2;
     let [mut p0, mut p1] = *z1;
     let [mut q0, mut q1] = *z2;
-    for v in samples {
+    for (out, x) in samples {
         for l in 0..L {
-            let x = v[l];
+            let x = x[l];
             let y = b0 * x + p0[l];
             p0[l] = (b1 * x + p1[l]) - a1 * y;
             p1[l] = b2 * x - a2 * y;
             let u = c0 * y + q0[l];
             q0[l] = (c1 * y + q1[l]) - d1 * u;
             q1[l] = c2 * y - d2 * u;
-            v[l] = u;
+            out[l] = u;
         }
     }
     *z1 = [p0, p1];
@@ -453,17 +574,17 @@ const BLOCK_BYTES: usize = 64 * 1024;
 fn section<'a, const L: usize>(
     s: &Section,
     z: &mut [[f64; L]; 2],
-    samples: impl Iterator<Item = &'a mut [f64; L]>,
+    samples: impl Iterator<Item = (&'a mut [f64; L], [f64; L])>,
 ) {
     let [b0, b1, b2, _, a1, a2] = *s;
     let [mut z0, mut z1] = *z;
-    for v in samples {
+    for (out, x) in samples {
         for l in 0..L {
-            let x = v[l];
+            let x = x[l];
             let y = b0 * x + z0[l];
             z0[l] = (b1 * x + z1[l]) - a1 * y;
             z1[l] = b2 * x - a2 * y;
-            v[l] = y;
+            out[l] = y;
         }
     }
     *z = [z0, z1];
@@ -720,6 +841,64 @@ mod tests {
                     prop_assert!((zi - (a * yi + c)).abs() <= LINEARITY * 1.0e5, "{mode:?}: {zi} vs {}", a * yi + c);
                 }
             }
+        }
+    }
+
+    /// scipy `sosfilt`'s recursion written plainly, section after section over the whole
+    /// signal, from the steady state of the first sample.
+    fn plain_causal(filter: &Butterworth, x: &[f64]) -> Vec<f64> {
+        let mut y = x.to_vec();
+        let state = filter.initial_state([x[0]]);
+        for (s, z) in filter.sections().iter().zip(state) {
+            let [b0, b1, b2, _, a1, a2] = *s;
+            let (mut z0, mut z1) = (z[0][0], z[1][0]);
+            for v in &mut y {
+                let input = *v;
+                let out = b0 * input + z0;
+                z0 = (b1 * input + z1) - a1 * out;
+                z1 = b2 * input - a2 * out;
+                *v = out;
+            }
+        }
+        y
+    }
+
+    /// The fused kernels (sections in pairs, binomial numerators, interleaved lanes, separate
+    /// input and output) give the plain recursion bit for bit, for odd and even orders.
+    #[test]
+    fn fused_kernels_equal_the_plain_recursion() {
+        let x: Vec<f64> = (0..3000)
+            .map(|i| 6e4 + 5e3 * (f64::from(i) * 0.013).sin() + 1e3 * ((i * 7919) % 97) as f64)
+            .collect();
+        for order in 1..=8 {
+            let filter = Butterworth::new(order, 20.0, 1000.0).unwrap();
+            let expected = plain_causal(&filter, &x);
+            let got = filter.apply(&x, FilterMode::Causal).unwrap();
+            for (g, e) in got.iter().zip(&expected) {
+                assert_eq!(g.to_bits(), e.to_bits(), "order {order}");
+            }
+            // The chain's forward kernel reading separate channels, block by block.
+            let mut state = filter.initial_state([x[0]; 4]);
+            let mut out = vec![[0.0; 4]; x.len()];
+            for (k, chunk) in out.chunks_mut(700).enumerate() {
+                let start = k * 700;
+                let input = &x[start..start + chunk.len()];
+                filter.run_chunk_from(&mut state, [input; 4], chunk);
+            }
+            for (v, e) in out.iter().zip(&expected) {
+                assert!(
+                    v.iter().all(|g| g.to_bits() == e.to_bits()),
+                    "order {order}"
+                );
+            }
+            // Backward from a separate source equals backward in place.
+            let mut in_place = out.clone();
+            let mut into = vec![[0.0; 4]; x.len()];
+            let mut s1 = filter.initial_state([1.0; 4]);
+            let mut s2 = filter.initial_state([1.0; 4]);
+            filter.run_chunk(&mut s1, &mut in_place, true);
+            filter.run_chunk_into(&mut s2, &out, &mut into);
+            assert_eq!(in_place, into, "order {order}");
         }
     }
 

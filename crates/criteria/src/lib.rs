@@ -70,7 +70,7 @@
 //! | [`filter`] | [`Butterworth`]: scipy `butter(N, fc, fs=fs, output="sos")` by the bilinear transform with pre-warping; [`FilterMode`]: zero phase (scipy `sosfiltfilt`, odd padding, steady-state initial conditions) or causal; several channels in interleaved lanes |
 //! | [`window`] | [`Resampler`] (linear interpolation onto a grid anchored at whole multiples of h), [`WindowSettings`], [`sliding_means`] (trapezoidal means, compensated running sum over blocks) |
 //! | [`stats`] | [`quantile`] by selection, [`QuantileMethod`] (Hyndman–Fan types 1, 5, 6, 7, 8; NumPy's arithmetic), [`SectionStatistics`] (p99.85, p0.15, median, max, min) |
-//! | [`assess`] | [`Settings`] (the paper's processing by default), [`process`] (the windowed series), [`assess`] (value, limit, margin, pass/fail per wheel and wheelset), [`Workspace`] for many runs |
+//! | [`assess`] | [`Settings`] (the paper's processing by default), [`process`] (the windowed series), [`filtered_samples`] (the filtered Y/Q and ΔQ/Q0 at every sample), [`assess`] (value, limit, margin, pass/fail per wheel and wheelset), [`Workspace`] for many runs |
 //!
 //! The crate is a leaf: it depends on no other raildyn crate.
 //!
@@ -97,8 +97,9 @@ pub mod stats;
 pub mod window;
 
 pub use assess::{
-    Assessed, Assessment, Processed, Settings, WheelAssessment, WheelSeries, WheelsetAssessment,
-    WheelsetSeries, Workspace, assess, assess_with, process, process_with,
+    Assessed, Assessment, Processed, Settings, WheelAssessment, WheelSamples, WheelSeries,
+    WheelsetAssessment, WheelsetSeries, Workspace, assess, assess_with, filtered_samples, process,
+    process_with,
 };
 pub use error::{CriteriaError, Result};
 pub use filter::{Butterworth, FilterMode};

@@ -23,6 +23,8 @@
 //! - EN 14363, sliding mean over 2 m, evaluated every 0.5 m (its processing of on-track tests).
 //! - A. Neumaier (1974), "Rundungsfehleranalyse einiger Verfahren zur Summation endlicher Summen",
 //!   *ZAMM* 54: the compensated running sum.
+//! - D. E. Knuth, *The Art of Computer Programming* vol. 2, §4.2.2: TwoSum, the branch-free exact
+//!   rounding error of an addition.
 
 use crate::error::{CriteriaError, Result};
 use crate::filter::positive;
@@ -229,26 +231,59 @@ pub struct Windowed {
     pub means: Vec<f64>,
 }
 
-/// A Neumaier-compensated sum.
-#[derive(Debug, Clone, Copy, Default)]
-struct CompensatedSum {
-    sum: f64,
-    compensation: f64,
+/// K compensated sums side by side (Neumaier's scheme: the rounding error of every addition is
+/// kept apart and added at the end), stored as two arrays so that the K additions are packed.
+///
+/// The error of each addition is found by Knuth's branch-free TwoSum,
+/// e = (s − (t − z)) + (x − z) with t = s + x, z = t − s, which is exact for finite values and
+/// so equals Neumaier's branched form ((s − t) + x if |s| ≥ |x|, else (x − t) + s) bit for bit,
+/// without a data-dependent branch in the sliding loop.
+#[derive(Debug, Clone, Copy)]
+struct CompensatedSums<const K: usize> {
+    sum: [f64; K],
+    compensation: [f64; K],
+    /// Undefined (NaN) terms in the sum, per lane, counted in f64 (exact below 2⁵³) so that the
+    /// count is packed with the sums. A NaN term adds 0 instead (TwoSum of s + 0 is s with no
+    /// error: the same as leaving it out).
+    undefined: [f64; K],
 }
 
-impl CompensatedSum {
-    #[inline]
-    fn add(&mut self, x: f64) {
-        let t = self.sum + x;
-        if self.sum.abs() >= x.abs() {
-            self.compensation += (self.sum - t) + x;
-        } else {
-            self.compensation += (x - t) + self.sum;
+impl<const K: usize> CompensatedSums<K> {
+    fn new() -> Self {
+        Self {
+            sum: [0.0; K],
+            compensation: [0.0; K],
+            undefined: [0.0; K],
         }
-        self.sum = t;
     }
-    fn value(self) -> f64 {
-        self.sum + self.compensation
+
+    /// Add `sign · x` lane by lane, `sign` ±1, for terms known to be defined (no NaN): the same
+    /// arithmetic as [`add`](Self::add) without the bookkeeping, so that the K lanes pack.
+    #[inline(always)]
+    fn add_defined(&mut self, x: &[f64; K], sign: f64) {
+        for k in 0..K {
+            let x = sign * x[k];
+            let s = self.sum[k];
+            let t = s + x;
+            let z = t - s;
+            self.compensation[k] += (s - (t - z)) + (x - z);
+            self.sum[k] = t;
+        }
+    }
+
+    /// Add `sign · x` lane by lane; `sign` is ±1.
+    #[inline(always)]
+    fn add(&mut self, x: &[f64; K], sign: f64) {
+        for k in 0..K {
+            let nan = x[k].is_nan();
+            self.undefined[k] += if nan { sign } else { 0.0 };
+            let x = if nan { 0.0 } else { sign * x[k] };
+            let s = self.sum[k];
+            let t = s + x;
+            let z = t - s;
+            self.compensation[k] += (s - (t - z)) + (x - z);
+            self.sum[k] = t;
+        }
     }
 }
 
@@ -279,7 +314,8 @@ pub fn sliding_means(
             block += 1;
         }
     }
-    layout.windows(&sums, &firsts, 0, settings, out);
+    layout.window_means(&sums, &firsts, settings, &mut out.means);
+    layout.centres(settings, &mut out.centres);
 }
 
 /// Blocks of g grid points, aligned at absolute grid indices that are multiples of g.
@@ -331,71 +367,115 @@ impl BlockLayout {
         )
     }
 
-    /// The window means of quantity `k` from block sums and block first values.
-    pub(crate) fn windows<const K: usize>(
-        &self,
-        sums: &[[f64; K]],
-        firsts: &[[f64; K]],
-        k: usize,
-        settings: &WindowSettings,
-        out: &mut Windowed,
-    ) {
-        out.centres.clear();
-        out.means.clear();
+    /// The windows over the grid: the absolute grid index of the first window's start (a whole
+    /// multiple of the step, at or after the first grid point) and the number of windows;
+    /// `None` if no whole window fits.
+    pub(crate) fn window_range(&self, settings: &WindowSettings) -> Option<(i64, usize)> {
         let (mw, ms) = (settings.length_points as i64, settings.step_points as i64);
-        let h = settings.grid;
-        let per_window = settings.length_points / self.size;
-        let per_step = settings.step_points / self.size;
-        // First window start: the first multiple of the step at or after the first grid point.
         let mut start = self.first_index.div_euclid(ms) * ms;
         if start < self.first_index {
             start += ms;
         }
-        if start + mw > self.last_index {
-            return;
+        if self.blocks == 0 || start + mw > self.last_index {
+            return None;
         }
         let count = ((self.last_index - mw - start) / ms + 1) as usize;
-        out.centres.reserve(count);
-        out.means.reserve(count);
-        let (mut b, _) = self.locate(start);
-        let mut sum = CompensatedSum::default();
-        let mut undefined = 0usize;
-        let add = |sum: &mut CompensatedSum, undefined: &mut usize, v: f64, sign: f64| {
-            if v.is_nan() {
-                if sign > 0.0 {
-                    *undefined += 1;
-                } else {
-                    *undefined -= 1;
-                }
+        Some((start, count))
+    }
+
+    /// The window centres s_k = (a_k + m_w/2)·h [m], into `out` (cleared).
+    pub(crate) fn centres(&self, settings: &WindowSettings, out: &mut Vec<f64>) {
+        out.clear();
+        let (mw, ms) = (settings.length_points as i64, settings.step_points as i64);
+        let h = settings.grid;
+        if let Some((first, count)) = self.window_range(settings) {
+            out.extend((0..count as i64).map(|i| ((first + i * ms) as f64 + mw as f64 / 2.0) * h));
+        }
+    }
+
+    /// The window means of K quantities at once from block sums and block first values, into
+    /// `means` (resized to K·count, quantity by quantity): window i's quantity k is
+    /// `means[k·count + i]`, NaN where the window holds an undefined value. Returns the number
+    /// of windows, count.
+    pub(crate) fn window_means<const K: usize>(
+        &self,
+        sums: &[[f64; K]],
+        firsts: &[[f64; K]],
+        settings: &WindowSettings,
+        means: &mut Vec<f64>,
+    ) -> usize {
+        let Some((start, count)) = self.window_range(settings) else {
+            means.clear();
+            return 0;
+        };
+        if means.len() != K * count {
+            means.clear();
+            means.resize(K * count, 0.0);
+        }
+        let (b, _) = self.locate(start);
+        // Undefined block sums are rare (a lifted wheel's Y/Q): without any, the sums run
+        // without the bookkeeping; the results are the same.
+        let defined = sums.iter().all(|block| block.iter().all(|v| !v.is_nan()));
+        if defined {
+            self.slide::<K, true>(sums, firsts, settings, b, count, means);
+        } else {
+            self.slide::<K, false>(sums, firsts, settings, b, count, means);
+        }
+        count
+    }
+
+    /// The sliding loop of [`window_means`](Self::window_means) from block `b`; `DEFINED`: no
+    /// block sum is NaN.
+    #[inline(always)]
+    fn slide<const K: usize, const DEFINED: bool>(
+        &self,
+        sums: &[[f64; K]],
+        firsts: &[[f64; K]],
+        settings: &WindowSettings,
+        mut b: usize,
+        count: usize,
+        means: &mut [f64],
+    ) {
+        let mw = settings.length_points as f64;
+        let per_window = settings.length_points / self.size;
+        let per_step = settings.step_points / self.size;
+        let mut running = CompensatedSums::<K>::new();
+        let add = |running: &mut CompensatedSums<K>, block: &[f64; K], sign: f64| {
+            if DEFINED {
+                running.add_defined(block, sign);
             } else {
-                sum.add(sign * v);
+                running.add(block, sign);
             }
         };
         for block in &sums[b..b + per_window] {
-            add(&mut sum, &mut undefined, block[k], 1.0);
+            add(&mut running, block, 1.0);
         }
-        loop {
-            let f_start = firsts[b][k];
-            let f_end = firsts[b + per_window][k];
-            let mean = if undefined > 0 {
-                f64::NAN
-            } else {
-                (sum.value() + 0.5 * (f_end - f_start)) / mw as f64
-            };
-            out.centres.push((start as f64 + mw as f64 / 2.0) * h);
-            out.means.push(mean);
-            let next = start + ms;
-            if next + mw > self.last_index {
-                break;
+        for window in 0..count {
+            if window > 0 {
+                for block in &sums[b..b + per_step] {
+                    add(&mut running, block, -1.0);
+                }
+                for block in &sums[b + per_window..b + per_window + per_step] {
+                    add(&mut running, block, 1.0);
+                }
+                b += per_step;
             }
-            for block in &sums[b..b + per_step] {
-                add(&mut sum, &mut undefined, block[k], -1.0);
+            let (f_start, f_end) = (&firsts[b], &firsts[b + per_window]);
+            let mut values = [0.0; K];
+            for k in 0..K {
+                let total = running.sum[k] + running.compensation[k];
+                values[k] = (total + 0.5 * (f_end[k] - f_start[k])) / mw;
             }
-            for block in &sums[b + per_window..b + per_window + per_step] {
-                add(&mut sum, &mut undefined, block[k], 1.0);
+            if !DEFINED {
+                for (v, u) in values.iter_mut().zip(running.undefined) {
+                    if u > 0.5 {
+                        *v = f64::NAN;
+                    }
+                }
             }
-            b += per_step;
-            start = next;
+            for (k, v) in values.into_iter().enumerate() {
+                means[k * count + window] = v;
+            }
         }
     }
 }

@@ -55,7 +55,7 @@
 //! | `coding` | [`FactorCoding`]: coded ↔ natural units of one factor, eq. (5)–(6), Table 3 |
 //! | `design` | [`Design`]: 2^k full factorial in standard (Yates) order; central composite designs ([`Alpha`]: rotatable, orthogonal, face-centred, spherical or given; [`Placement`]: circumscribed or inscribed; centre points last, eq. 7); Box–Behnken (k = 3…7); seeded Latin hypercube; categorical replication (Table 4); seeded run order |
 //! | `model` | [`Term`], [`ModelSpec`], [`Model`]: linear, interaction, pure and full quadratic (eq. 8–9) or a list of terms; the model matrix X (eq. 11) |
-//! | `regression` | [`Regression`]: least squares by Householder QR (faer), never by inverting XᵀX; coefficient table (estimate, se, t, p, VIF), ANOVA with lack of fit, R², adjusted and predicted R², PRESS, confidence and prediction intervals; aliased terms named |
+//! | `regression` | [`Regression`]: least squares by Householder QR (faer), or, for a well-conditioned model with the constant first, by Cholesky of the centred and scaled normal equations with a condition check and QR as fallback — never by inverting XᵀX; coefficient table (estimate, se, t, p, VIF), ANOVA with lack of fit, R², adjusted and predicted R², PRESS, confidence and prediction intervals; aliased terms named |
 //! | `stepwise` | [`stepwise`] (p-to-enter 0.05, p-to-remove 0.10, optional hierarchy) and [`backward`] elimination, with the path of steps |
 //! | `optimize` | [`QuadraticSurface`]: exact optimum on the box (KKT face enumeration) and the sphere (trust-region subproblem), log-barrier interior point with Newton steps, canonical analysis |
 //! | `data` | [`DataTable`]: runs read from CSV, columns by name |

@@ -4,7 +4,11 @@
 //!
 //! # Formulas
 //! Freight derailment paper eq. (10)–(11) define β; it is computed from X = QR, never from
-//! (XᵀX)⁻¹ (Montgomery, Peck & Vining, *Introduction to Linear Regression Analysis*, §3):
+//! (XᵀX)⁻¹ (Montgomery, Peck & Vining, *Introduction to Linear Regression Analysis*, §3). The
+//! R of a model whose first term is the constant comes, when the centred and scaled columns are
+//! well conditioned, from the Cholesky factor of their correlation matrix (see
+//! `NormalEquations`: a condition check, one step of iterative refinement, QR otherwise);
+//! stepwise selection always uses QR.
 //! ```text
 //! X = QR,  β = R⁻¹Qᵀy,  (XᵀX)⁻¹ = R⁻¹R⁻ᵀ
 //! SS_E = Σ(y − ŷ)², SS_T = Σ(y − ȳ)², SS_R = SS_T − SS_E
@@ -29,6 +33,7 @@ use faer::linalg::qr::no_pivoting::factor as qr_factor;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Accum, Conj, Mat, Par};
 use statrs::distribution::{ContinuousCDF, FisherSnedecor, StudentsT};
+use statrs::function::gamma::ln_gamma;
 
 /// A column is aliased when the part of it orthogonal to the earlier columns, |R_jj|, is below
 /// this fraction of its norm: about 4500 ε, far above QR's rounding (≈ n·ε) yet far below any
@@ -263,22 +268,259 @@ pub(crate) fn check_data(model: &Model, points: &[Vec<f64>], response: &[f64]) -
 pub(crate) fn model_matrix(terms: &[Term], points: &[Vec<f64>]) -> Mat<f64> {
     let mut x = Mat::<f64>::zeros(points.len(), terms.len());
     for (j, t) in terms.iter().enumerate() {
-        let col = x.col_as_slice_mut(j);
-        match t.factors() {
-            [] => col.fill(1.0),
-            [(a, 1)] => col.iter_mut().zip(points).for_each(|(c, p)| *c = p[*a]),
-            [(a, 2)] => col
-                .iter_mut()
-                .zip(points)
-                .for_each(|(c, p)| *c = p[*a] * p[*a]),
-            [(a, 1), (b, 1)] => col
-                .iter_mut()
-                .zip(points)
-                .for_each(|(c, p)| *c = p[*a] * p[*b]),
-            _ => col.iter_mut().zip(points).for_each(|(c, p)| *c = t.eval(p)),
-        }
+        fill_column(t, points, x.col_as_slice_mut(j));
     }
     x
+}
+
+/// The column of X of one term at the points (the common monomials spelt out, one loop each).
+fn fill_column(t: &Term, points: &[Vec<f64>], col: &mut [f64]) {
+    match t.factors() {
+        [] => col.fill(1.0),
+        [(a, 1)] => col.iter_mut().zip(points).for_each(|(c, p)| *c = p[*a]),
+        [(a, 2)] => col
+            .iter_mut()
+            .zip(points)
+            .for_each(|(c, p)| *c = p[*a] * p[*a]),
+        [(a, 1), (b, 1)] => col
+            .iter_mut()
+            .zip(points)
+            .for_each(|(c, p)| *c = p[*a] * p[*b]),
+        _ => col.iter_mut().zip(points).for_each(|(c, p)| *c = t.eval(p)),
+    }
+}
+
+/// R⁻¹ of an upper-triangular p×p R by back substitution, column by column of the identity.
+fn upper_inverse(p: usize, r: impl Fn(usize, usize) -> f64) -> Mat<f64> {
+    let mut rinv = Mat::<f64>::zeros(p, p);
+    for c in 0..p {
+        for i in (0..=c).rev() {
+            let mut s = if i == c { 1.0 } else { 0.0 };
+            for k in i + 1..=c {
+                s -= r(i, k) * rinv[(k, c)];
+            }
+            rinv[(i, c)] = s / r(i, i);
+        }
+    }
+    rinv
+}
+
+/// Largest accepted bound κ = ‖U‖²_F·‖U⁻¹‖²_F ≥ cond₂(C) of the correlation matrix C = UᵀU of
+/// the centred, scaled columns on the normal-equations path [-]. Normal equations lose about
+/// log₁₀ cond(C) digits, so below 1e6 (with one step of iterative refinement) the estimates
+/// agree with QR's to far better than the tests' tolerances; above it the fit is done by QR.
+pub const NORMAL_EQUATIONS_CONDITION: f64 = 1e6;
+
+/// Least squares by the normal equations of the centred and scaled non-constant columns, for
+/// models whose first term is the constant: the fast path of [`Regression::fit`].
+///
+/// # Formulas
+/// ```text
+/// d_i = x_i − x̄ (non-constant terms), s_j = ‖d_·j‖, Z = D·S⁻¹, C = ZᵀZ = UᵀU (Cholesky)
+/// γ = C⁻¹·Zᵀ(y − ȳ),  β_j = γ_j/s_j,  β_0 = ȳ − Σ β_j·x̄_j
+/// one refinement: e = (y − ȳ) − D·β,  γ ← γ + C⁻¹·Zᵀe
+/// R = [[√n, √n·x̄ᵀ], [0, U·S]]  (XᵀX = RᵀR, since Dᵀ1 = 0),  h_ii = 1/n + ‖U⁻ᵀ·S⁻¹·d_i‖²
+/// ```
+/// Centring removes the near-collinearity of the constant with the squares, scaling equalises
+/// the columns; the condition of C is then checked ([`NORMAL_EQUATIONS_CONDITION`]). It is
+/// `None` (and the caller uses QR, which also names aliased terms) for a model without the
+/// constant first, a constant column, a failed Cholesky pivot or a too large condition.
+///
+/// ## References
+/// - Å. Björck, *Numerical Methods for Least Squares Problems* (SIAM 1996), §2.2 (normal
+///   equations, scaling and the condition of XᵀX), §2.9 (iterative refinement).
+/// - Montgomery, Peck & Vining, *Introduction to Linear Regression Analysis*, §3.2.6 (centring
+///   and unit-length scaling, the correlation form of XᵀX).
+struct NormalEquations {
+    centred_ss: Vec<f64>,
+    beta: Vec<f64>,
+    residuals: Vec<f64>,
+    sse: f64,
+    rinv: Mat<f64>,
+    leverage: Vec<f64>,
+}
+
+impl NormalEquations {
+    fn solve(terms: &[Term], points: &[Vec<f64>], response: &[f64]) -> Option<Self> {
+        let (n, p) = (points.len(), terms.len());
+        if p < 2 || n <= p || !terms[0].is_constant() || terms[1..].iter().any(Term::is_constant) {
+            return None;
+        }
+        let q = p - 1;
+        let nf = n as f64;
+        // Columns (column-major, n each): the centred non-constant terms d_j, then y − ȳ, then a
+        // zero column if needed for an even count (the Gram kernel takes columns in pairs).
+        let width = q + 1;
+        // The factors as columns first (one pass over the runs), then each term's column from
+        // them by whole-column arithmetic.
+        let factors = points.first().map_or(0, Vec::len);
+        let mut levels = Vec::with_capacity(n * factors);
+        for a in 0..factors {
+            levels.extend(points.iter().map(|x| x[a]));
+        }
+        let level = |a: usize| &levels[a * n..(a + 1) * n];
+        // Columns: the centred non-constant terms d_j, then y − ȳ.
+        let mut d = Mat::<f64>::zeros(n, width);
+        let mut mean = vec![0.0; q];
+        for (j, t) in terms[1..].iter().enumerate() {
+            let col = d.col_as_slice_mut(j);
+            match t.factors() {
+                [(a, 1)] => col.copy_from_slice(level(*a)),
+                [(a, 2)] => col.iter_mut().zip(level(*a)).for_each(|(c, x)| *c = x * x),
+                [(a, 1), (b, 1)] => col
+                    .iter_mut()
+                    .zip(level(*a).iter().zip(level(*b)))
+                    .for_each(|(c, (x, y))| *c = x * y),
+                _ => col.iter_mut().zip(points).for_each(|(c, x)| *c = t.eval(x)),
+            }
+            mean[j] = col.iter().sum::<f64>() / nf;
+            col.iter_mut().for_each(|c| *c -= mean[j]);
+        }
+        let y_mean = response.iter().sum::<f64>() / nf;
+        for (c, y) in d.col_as_slice_mut(q).iter_mut().zip(response) {
+            *c = y - y_mean;
+        }
+        // [D, y − ȳ]ᵀ[D, y − ȳ] by faer's matrix product (its kernels use the processor's
+        // widest vector instructions, chosen at run time).
+        let mut gram = Mat::<f64>::zeros(width, width);
+        matmul(
+            gram.as_mut(),
+            Accum::Replace,
+            d.transpose(),
+            d.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        let g: Vec<f64> = (0..width * width)
+            .map(|i| gram[(i / width, i % width)])
+            .collect();
+        let column = |j: usize| d.col_as_slice(j);
+        let scale: Vec<f64> = (0..q).map(|j| g[j * width + j].sqrt()).collect();
+        if scale.iter().any(|s| !(s.is_finite() && *s > 0.0)) {
+            return None;
+        }
+        // Cholesky C = UᵀU of C_jk = g_jk/(s_j·s_k), U upper (row-major q×q).
+        let mut u = vec![0.0; q * q];
+        for j in 0..q {
+            for k in j..q {
+                let mut v = g[j * width + k] / (scale[j] * scale[k]);
+                for i in 0..j {
+                    v -= u[i * q + j] * u[i * q + k];
+                }
+                if k == j {
+                    if v.is_nan() || v <= 0.0 {
+                        return None;
+                    }
+                    u[j * q + j] = v.sqrt();
+                } else {
+                    u[j * q + k] = v / u[j * q + j];
+                }
+            }
+        }
+        let u_inv = upper_inverse(q, |i, k| u[i * q + k]);
+        let norm_u: f64 = u.iter().map(|v| v * v).sum();
+        let norm_u_inv: f64 = (0..q)
+            .map(|i| (i..q).map(|k| u_inv[(i, k)].powi(2)).sum::<f64>())
+            .sum();
+        let condition = norm_u * norm_u_inv;
+        if condition.is_nan() || condition > NORMAL_EQUATIONS_CONDITION {
+            return None;
+        }
+        // Slopes β = S⁻¹U⁻¹U⁻ᵀS⁻¹·r for a right-hand side r = Dᵀ(…).
+        let solve = |r: &[f64]| -> Vec<f64> {
+            let w: Vec<f64> = (0..q)
+                .map(|k| (0..=k).map(|i| u_inv[(i, k)] * r[i] / scale[i]).sum())
+                .collect();
+            (0..q)
+                .map(|i| (i..q).map(|k| u_inv[(i, k)] * w[k]).sum::<f64>() / scale[i])
+                .collect()
+        };
+        let rhs: Vec<f64> = (0..q).map(|j| g[j * width + q]).collect();
+        let mut slopes = solve(&rhs);
+        // e = (y − ȳ) − D·β, column by column.
+        let residuals_of = |slopes: &[f64]| -> Vec<f64> {
+            let mut e = column(q).to_vec();
+            for (j, b) in slopes.iter().enumerate() {
+                for (e, x) in e.iter_mut().zip(column(j)) {
+                    *e -= b * x;
+                }
+            }
+            e
+        };
+        // One step of iterative refinement with the residual of the first solution.
+        let first = residuals_of(&slopes);
+        let correction: Vec<f64> = (0..q).map(|j| dot(column(j), &first)).collect();
+        for (b, c) in slopes.iter_mut().zip(solve(&correction)) {
+            *b += c;
+        }
+        let residuals = residuals_of(&slopes);
+        let sse = residuals.iter().map(|e| e * e).sum();
+        let intercept = y_mean - slopes.iter().zip(&mean).map(|(b, m)| b * m).sum::<f64>();
+        let beta: Vec<f64> = std::iter::once(intercept).chain(slopes).collect();
+        // R of X = QR from the factors: R = [[√n, √n·x̄ᵀ], [0, U·S]].
+        let root_n = nf.sqrt();
+        let r = |i: usize, k: usize| -> f64 {
+            match (i, k) {
+                (0, 0) => root_n,
+                (0, k) => root_n * mean[k - 1],
+                (_, 0) => 0.0,
+                (i, k) => u[(i - 1) * q + (k - 1)] * scale[k - 1],
+            }
+        };
+        let rinv = upper_inverse(p, r);
+        // Leverages h_ii = 1/n + ‖(D·S⁻¹U⁻¹)_i‖²: one matrix product, then the row norms.
+        let v = Mat::<f64>::from_fn(q, q, |j, k| {
+            if j <= k {
+                u_inv[(j, k)] / scale[j]
+            } else {
+                0.0
+            }
+        });
+        let mut z = Mat::<f64>::zeros(n, q);
+        matmul(
+            z.as_mut(),
+            Accum::Replace,
+            d.as_ref().subcols(0, q),
+            v.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        let mut leverage = vec![1.0 / nf; n];
+        for k in 0..q {
+            for (h, z) in leverage.iter_mut().zip(z.col_as_slice(k)) {
+                *h += z * z;
+            }
+        }
+        let centred_ss = std::iter::once(0.0)
+            .chain((0..q).map(|j| g[j * width + j]))
+            .collect();
+        Some(Self {
+            centred_ss,
+            beta,
+            residuals,
+            sse,
+            rinv,
+            leverage,
+        })
+    }
+}
+
+/// a·b with four independent partial sums.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let tail: f64 = a
+        .chunks_exact(4)
+        .remainder()
+        .iter()
+        .zip(b.chunks_exact(4).remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 impl LeastSquares {
@@ -311,17 +553,7 @@ impl LeastSquares {
         if !aliased.is_empty() {
             return Err(DoeRsmError::RankDeficient { aliased });
         }
-        // R⁻¹ by back substitution, column by column of the identity.
-        let mut rinv = Mat::<f64>::zeros(p, p);
-        for c in 0..p {
-            for i in (0..=c).rev() {
-                let mut s = if i == c { 1.0 } else { 0.0 };
-                for k in i + 1..=c {
-                    s -= qr.r(i, k) * rinv[(k, c)];
-                }
-                rinv[(i, c)] = s / qr.r(i, i);
-            }
-        }
+        let rinv = upper_inverse(p, |i, k| qr.r(i, k));
         // β = R⁻¹·(Qᵀy)[..p]; the residual is Q·[0; (Qᵀy)[p..]].
         let mut qty = Mat::from_fn(n, 1, |i, _| response[i]);
         qr.apply_qt(qty.as_mut());
@@ -350,10 +582,7 @@ impl LeastSquares {
 
     /// Diagonal of (XᵀX)⁻¹ = R⁻¹R⁻ᵀ: the squared norms of R⁻¹'s rows.
     pub(crate) fn inverse_diagonal(&self) -> Vec<f64> {
-        let p = self.terms();
-        (0..p)
-            .map(|j| (j..p).map(|c| self.rinv[(j, c)].powi(2)).sum())
-            .collect()
+        inverse_diagonal(&self.rinv)
     }
 
     /// Leverages h_ii = ‖R⁻ᵀx_i‖², the squared row norms of Z = X·R⁻¹ (= the thin Q), in
@@ -386,6 +615,24 @@ impl LeastSquares {
     }
 }
 
+/// Diagonal of (XᵀX)⁻¹ = R⁻¹R⁻ᵀ from the upper-triangular R⁻¹: the squared norms of its rows.
+fn inverse_diagonal(rinv: &Mat<f64>) -> Vec<f64> {
+    let p = rinv.nrows();
+    (0..p)
+        .map(|j| (j..p).map(|c| rinv[(j, c)].powi(2)).sum())
+        .collect()
+}
+
+/// What both least-squares algorithms give a [`Regression`].
+struct Solution<'a> {
+    centred_ss: &'a [f64],
+    beta: &'a [f64],
+    residuals: Vec<f64>,
+    sse: f64,
+    rinv: Mat<f64>,
+    leverage: Vec<f64>,
+}
+
 /// A fitted response surface with its significance tests.
 #[derive(Debug, Clone)]
 pub struct Regression {
@@ -401,9 +648,110 @@ pub struct Regression {
     rinv: Mat<f64>,
 }
 
-fn t_sf(t: f64, dof: usize) -> f64 {
-    StudentsT::new(0.0, 1.0, dof as f64).map_or(f64::NAN, |d| d.sf(t))
+/// Two-sided p-values 2·P(T_ν > |t0|) of many t statistics with one ν.
+///
+/// # Formula
+/// statrs's `StudentsT::sf`: P(T_ν > t) = ½·I_h(ν/2, ½) with h = ν/(ν + t²), and its regularised
+/// incomplete beta (the continued fraction of Numerical Recipes §6.4, Lentz's method, the
+/// symmetry I_x(a, b) = 1 − I_{1−x}(b, a) for x ≥ (a + 1)/(a + b + 2)),
+/// ```text
+/// I_x(a, b) = exp(lnΓ(a + b) − lnΓ(a) − lnΓ(b) + a·ln x + b·ln(1 − x))·CF(a, b, x)/a
+/// ```
+/// with the three lnΓ terms, the same for every coefficient of a fit, evaluated once; the
+/// arithmetic is statrs's, so the p-values are the same to the last bit. Arguments next to 0 or
+/// 1, where statrs special-cases the prefactor, go to statrs itself.
+///
+/// ## References
+/// - W. H. Press et al., *Numerical Recipes*, 3rd ed., §6.4 (incomplete beta function), §6.14.
+/// - statrs 0.19, `function::beta::checked_beta_reg`, `distribution::StudentsT::sf`.
+struct StudentTail {
+    freedom: f64,
+    /// lnΓ(a + b) − lnΓ(a) − lnΓ(b) for a = ν/2, b = ½, in statrs's order of operations.
+    ln_beta: f64,
 }
+
+impl StudentTail {
+    fn new(freedom: f64) -> Self {
+        let (a, b) = (freedom / 2.0, 0.5);
+        Self {
+            freedom,
+            ln_beta: ln_gamma(a + b) - ln_gamma(a) - ln_gamma(b),
+        }
+    }
+
+    /// 2·P(T_ν > |t|) [-].
+    fn two_sided(&self, t: f64) -> f64 {
+        let k = t.abs();
+        let h = self.freedom / (self.freedom + k * k);
+        let ib = 0.5 * self.beta_reg(h);
+        2.0 * if k <= 0.0 { 1.0 - ib } else { ib }
+    }
+
+    /// I_x(ν/2, ½).
+    fn beta_reg(&self, x: f64) -> f64 {
+        let (mut a, mut b) = (self.freedom / 2.0, 0.5);
+        if x <= 1e-10 || x >= 1.0 - 1e-10 || x.is_nan() || !self.ln_beta.is_finite() {
+            return statrs::function::beta::checked_beta_reg(a, b, x).unwrap_or(f64::NAN);
+        }
+        let bt = (self.ln_beta + a * x.ln() + b * (1.0 - x).ln()).exp();
+        let symm_transform = x >= (a + 1.0) / (a + b + 2.0);
+        let eps = STATRS_F64_PREC;
+        let fpmin = f64::MIN_POSITIVE / eps;
+        let mut x = x;
+        if symm_transform {
+            x = 1.0 - x;
+            std::mem::swap(&mut a, &mut b);
+        }
+        let qab = a + b;
+        let qap = a + 1.0;
+        let qam = a - 1.0;
+        let mut c = 1.0;
+        let mut d = 1.0 - qab * x / qap;
+        if d.abs() < fpmin {
+            d = fpmin;
+        }
+        d = 1.0 / d;
+        let mut h = d;
+        for m in 1..141 {
+            let m = f64::from(m);
+            let m2 = m * 2.0;
+            let mut aa = m * (b - m) * x / ((qam + m2) * (a + m2));
+            d = 1.0 + aa * d;
+            if d.abs() < fpmin {
+                d = fpmin;
+            }
+            c = 1.0 + aa / c;
+            if c.abs() < fpmin {
+                c = fpmin;
+            }
+            d = 1.0 / d;
+            h = h * d * c;
+            aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
+            d = 1.0 + aa * d;
+            if d.abs() < fpmin {
+                d = fpmin;
+            }
+            c = 1.0 + aa / c;
+            if c.abs() < fpmin {
+                c = fpmin;
+            }
+            d = 1.0 / d;
+            let del = d * c;
+            h *= del;
+            if (del - 1.0).abs() <= eps {
+                break;
+            }
+        }
+        if symm_transform {
+            1.0 - bt * h / a
+        } else {
+            bt * h / a
+        }
+    }
+}
+
+/// statrs's `prec::F64_PREC`, the convergence tolerance of its continued fractions [-].
+const STATRS_F64_PREC: f64 = 0.000_000_000_000_000_111_022_302_462_515_65;
 
 fn f_sf(f: f64, d1: usize, d2: usize) -> f64 {
     if f.is_infinite() {
@@ -436,6 +784,17 @@ impl Regression {
     /// ```
     pub fn fit(model: &Model, points: &[Vec<f64>], response: &[f64]) -> Result<Self> {
         check_data(model, points, response)?;
+        if let Some(ne) = NormalEquations::solve(model.terms(), points, response) {
+            let solution = Solution {
+                centred_ss: &ne.centred_ss,
+                beta: &ne.beta,
+                residuals: ne.residuals,
+                sse: ne.sse,
+                rinv: ne.rinv,
+                leverage: ne.leverage,
+            };
+            return Ok(Self::assemble(model.clone(), solution, points, response));
+        }
         let names = model.term_names();
         let ls = LeastSquares::new(model.terms(), points, response, &|j| names[j].clone())?;
         Ok(Self::from_least_squares(
@@ -452,10 +811,27 @@ impl Regression {
         points: &[Vec<f64>],
         response: &[f64],
     ) -> Self {
+        let solution = Solution {
+            centred_ss: &ls.centred_ss,
+            beta: &ls.beta,
+            residuals: ls.residuals.clone(),
+            sse: ls.sse,
+            rinv: ls.rinv.clone(),
+            leverage: ls.leverages(model.terms(), points),
+        };
+        Self::assemble(model, solution, points, response)
+    }
+
+    /// The tables from a least-squares solution.
+    fn assemble(
+        model: Model,
+        solution: Solution<'_>,
+        points: &[Vec<f64>],
+        response: &[f64],
+    ) -> Self {
         let n = response.len();
-        let p = ls.terms();
+        let p = solution.beta.len();
         let has_constant = model.has_constant();
-        let names = model.term_names();
         let mean = response.iter().sum::<f64>() / n as f64;
         let sst: f64 = if has_constant {
             response.iter().map(|y| (y - mean).powi(2)).sum()
@@ -465,7 +841,7 @@ impl Regression {
         let dof_e = n - p;
         let dof_t = if has_constant { n - 1 } else { n };
         let dof_r = dof_t - dof_e;
-        let sse = ls.sse;
+        let sse = solution.sse;
         let ssr = sst - sse;
         let mse = sse / dof_e as f64;
         let msr = ssr / dof_r as f64;
@@ -477,28 +853,34 @@ impl Regression {
             f,
             p: f_sf(f, dof_r, dof_e),
         };
-        let diag = ls.inverse_diagonal();
-        let coefficients = (0..p)
-            .map(|j| {
-                let estimate = ls.beta[j];
+        let diag = inverse_diagonal(&solution.rinv);
+        // One Student t tail for every coefficient (they share n − p dof).
+        let student = StudentTail::new(dof_e as f64);
+        let coefficients = model
+            .terms()
+            .iter()
+            .enumerate()
+            .map(|(j, term)| {
+                let estimate = solution.beta[j];
                 let std_error = (mse * diag[j]).sqrt();
                 let t = estimate / std_error;
-                let vif = (has_constant && !model.terms()[j].is_constant())
-                    .then(|| diag[j] * ls.centred_ss[j]);
+                let vif =
+                    (has_constant && !term.is_constant()).then(|| diag[j] * solution.centred_ss[j]);
                 Coefficient {
-                    term: names[j].clone(),
+                    term: term.name(model.factors()),
                     estimate,
                     std_error,
                     t,
-                    p: 2.0 * t_sf(t.abs(), dof_e),
+                    p: student.two_sided(t),
                     vif,
                 }
             })
             .collect();
-        let leverage = ls.leverages(model.terms(), points);
+        let leverage = solution.leverage;
+        let residuals = solution.residuals;
         let press = leverage
             .iter()
-            .zip(&ls.residuals)
+            .zip(&residuals)
             .try_fold(0.0, |acc, (&h, &e)| {
                 // A run with h = 1 determines its own fit: its deleted residual is undefined.
                 (1.0 - h > ALIAS_TOLERANCE).then(|| acc + (e / (1.0 - h)).powi(2))
@@ -525,8 +907,8 @@ impl Regression {
             press,
             pred_r_squared: press.map(|s| 1.0 - s / sst),
             leverage,
-            residuals: ls.residuals.clone(),
-            rinv: ls.rinv.clone(),
+            residuals,
+            rinv: solution.rinv,
             model,
         }
     }
@@ -654,7 +1036,6 @@ fn lack_of_fit(
     dof_e: usize,
 ) -> Option<LackOfFit> {
     let n = points.len();
-    let mut order: Vec<usize> = (0..n).collect();
     let cmp = |a: &usize, b: &usize| {
         points[*a]
             .iter()
@@ -663,7 +1044,36 @@ fn lack_of_fit(
             .find(|o| o.is_ne())
             .unwrap_or(std::cmp::Ordering::Equal)
     };
-    order.sort_by(cmp);
+    // Replicates have equal bits (total_cmp's equality): sort the runs by a hash of the bits,
+    // then order each run of equal hashes by the points themselves (a hash collision, or a
+    // group of replicates), keeping run order within equal points.
+    let hash = |x: &[f64]| {
+        x.iter().fold(0xCBF2_9CE4_8422_2325_u64, |h, v| {
+            (h ^ v.to_bits())
+                .wrapping_mul(0x0000_0100_0000_01B3)
+                .rotate_left(29)
+        })
+    };
+    let mut hashes: Vec<u64> = points.iter().map(|x| hash(x)).collect();
+    hashes.sort_unstable();
+    // Distinct hashes: no point is replicated, so there is no pure error.
+    if hashes.windows(2).all(|w| w[0] != w[1]) {
+        return None;
+    }
+    let mut keyed: Vec<(u64, usize)> = points.iter().map(|x| hash(x)).zip(0..n).collect();
+    keyed.sort_unstable();
+    let mut order: Vec<usize> = keyed.iter().map(|&(_, i)| i).collect();
+    let mut start = 0;
+    while start < n {
+        let mut end = start + 1;
+        while end < n && keyed[end].0 == keyed[start].0 {
+            end += 1;
+        }
+        if end - start > 1 {
+            order[start..end].sort_by(|a, b| cmp(a, b).then(a.cmp(b)));
+        }
+        start = end;
+    }
     let mut groups = 0;
     let mut sspe = 0.0;
     let mut start = 0;
@@ -833,6 +1243,123 @@ mod tests {
         assert_eq!(l.pure_error.dof, 4);
         assert_eq!(l.lack_of_fit.dof, f.anova().residual.dof - 4);
         assert!((l.lack_of_fit.ss + l.pure_error.ss - f.anova().residual.ss).abs() < 1e-12);
+    }
+
+    /// Normal equations on centred, scaled columns against Householder QR: both are backward
+    /// stable for these conditions (κ(C) ≤ a few hundred), so the tables agree to a few hundred ε.
+    const NORMAL_VS_QR: f64 = 1e-11;
+
+    /// The fast path of `Regression::fit` (normal equations) gives QR's table: random points in
+    /// 5 factors (the bench's shape), a rotatable CCD with replicates, and shifted factors
+    /// (a correlated quadratic).
+    #[test]
+    fn normal_equations_agree_with_qr() {
+        let mut r = SplitMix64::new(11);
+        let cube: Vec<Vec<f64>> = (0..200)
+            .map(|_| (0..5).map(|_| 3.4 * (r.next_f64() - 0.5)).collect())
+            .collect();
+        let ccd = Design::central_composite(3, Alpha::Rotatable, Placement::Circumscribed, 4)
+            .unwrap()
+            .points();
+        let shifted: Vec<Vec<f64>> = ccd
+            .iter()
+            .map(|x| x.iter().map(|v| 2.0 * v + 3.0).collect())
+            .collect();
+        for (names, points) in [
+            (vec!["a", "b", "c", "d", "e"], cube),
+            (vec!["a", "b", "c"], ccd),
+            (vec!["a", "b", "c"], shifted),
+        ] {
+            let model = Model::new(&names, &ModelSpec::Quadratic).unwrap();
+            let e = noise(points.len(), 5);
+            let y: Vec<f64> = points
+                .iter()
+                .zip(&e)
+                .map(|(x, e)| 1.0 + x[0] - 0.4 * x[1] * x[1] + 0.2 * x[0] * x[2] + e)
+                .collect();
+            let ne = NormalEquations::solve(model.terms(), &points, &y);
+            assert!(
+                ne.is_some(),
+                "{} runs: normal equations refused",
+                points.len()
+            );
+            let fast = Regression::fit(&model, &points, &y).unwrap();
+            let names = model.term_names();
+            let ls = LeastSquares::new(model.terms(), &points, &y, &|j| names[j].clone()).unwrap();
+            let qr = Regression::from_least_squares(model.clone(), &ls, &points, &y);
+            let close = |a: f64, b: f64, what: &str| {
+                assert!(
+                    (a - b).abs() <= NORMAL_VS_QR * a.abs().max(b.abs()).max(1e-300),
+                    "{what}: {a} vs {b}"
+                );
+            };
+            for (f, q) in fast.coefficients().iter().zip(qr.coefficients()) {
+                close(f.estimate, q.estimate, &f.term);
+                close(f.std_error, q.std_error, &f.term);
+                close(f.vif.unwrap_or(0.0), q.vif.unwrap_or(0.0), &f.term);
+                // p-values are a continuous function of t; t agrees to NORMAL_VS_QR.
+                assert!(
+                    (f.p - q.p).abs() <= 1e-9,
+                    "{}: p {} vs {}",
+                    f.term,
+                    f.p,
+                    q.p
+                );
+            }
+            close(fast.anova().residual.ss, qr.anova().residual.ss, "SS_E");
+            close(fast.press().unwrap(), qr.press().unwrap(), "PRESS");
+            for (a, b) in fast.leverage().iter().zip(qr.leverage()) {
+                close(*a, *b, "leverage");
+            }
+            for (a, b) in fast.residuals().iter().zip(qr.residuals()) {
+                assert!((a - b).abs() <= NORMAL_VS_QR, "residual {a} vs {b}");
+            }
+            let x0 = vec![0.3; names.len().min(5).min(points[0].len())];
+            let (pf, pq) = (
+                fast.predict(&x0, 0.95).unwrap(),
+                qr.predict(&x0, 0.95).unwrap(),
+            );
+            close(pf.std_error, pq.std_error, "prediction se");
+            assert_eq!(
+                fast.anova().lack_of_fit.is_some(),
+                qr.anova().lack_of_fit.is_some()
+            );
+        }
+    }
+
+    /// An ill-conditioned design is refused by the normal equations (and fitted by QR).
+    #[test]
+    fn ill_conditioned_designs_go_to_qr() {
+        // x2 = x1 + 1e-7·noise: nearly aliased, cond(C) ≈ 1e14.
+        let mut r = SplitMix64::new(3);
+        let points: Vec<Vec<f64>> = (0..40)
+            .map(|_| {
+                let a = r.next_f64();
+                vec![a, a + 1e-7 * r.next_f64()]
+            })
+            .collect();
+        let model = Model::new(&["a", "b"], &ModelSpec::Linear).unwrap();
+        let y = noise(points.len(), 9);
+        assert!(NormalEquations::solve(model.terms(), &points, &y).is_none());
+        assert!(Regression::fit(&model, &points, &y).is_ok());
+    }
+
+    /// The shared-dof Student tail is statrs's `2·StudentsT::sf(|t|)` to the last bit.
+    #[test]
+    fn student_tail_equals_statrs() {
+        for dof in [1.0, 2.0, 3.0, 7.0, 12.0, 979.0, 1e5] {
+            let tail = StudentTail::new(dof);
+            let statrs = StudentsT::new(0.0, 1.0, dof).unwrap();
+            for t in [0.0, 1e-9, 0.01, 0.3, 1.0, 2.2, -3.5, 10.0, 35.0, 104.5, 1e4] {
+                let expected = 2.0 * statrs.sf(f64::abs(t));
+                let got = tail.two_sided(t);
+                assert_eq!(
+                    got.to_bits(),
+                    expected.to_bits(),
+                    "dof {dof} t {t}: {got} vs {expected}"
+                );
+            }
+        }
     }
 
     fn seeded() -> ProptestConfig {

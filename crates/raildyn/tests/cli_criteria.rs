@@ -169,10 +169,29 @@ fn plot_writes_an_svg_with_every_wheel() {
     let text = std::fs::read_to_string(&svg).expect("svg written");
     assert!(text.starts_with("<svg"));
     assert_eq!(
-        text.matches("<polyline").count(),
+        text.matches(r#"<polyline class="means""#).count(),
         4,
-        "two wheels × (Y/Q, ΔQ/Q0)"
+        "two wheels × (Y/Q, ΔQ/Q0) of 2 m means"
     );
+    // The filtered per-sample signals under the means, one unbroken trace each (no lift),
+    // decimated to at most two points per pixel column of the 760 px wide panel.
+    let traces: Vec<usize> = text
+        .split(r#"<polyline class="samples""#)
+        .skip(1)
+        .map(|rest| {
+            let points = rest.split("points=\"").nth(1).unwrap_or("");
+            points
+                .split('"')
+                .next()
+                .unwrap_or("")
+                .split_whitespace()
+                .count()
+        })
+        .collect();
+    assert_eq!(traces.len(), 4, "two wheels × (Y/Q, ΔQ/Q0) of samples");
+    for points in traces {
+        assert!((500..=2 * 760 + 2).contains(&points), "{points} points");
+    }
     assert!(text.contains("1R p99.85"));
 }
 

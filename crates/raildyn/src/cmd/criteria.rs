@@ -370,7 +370,15 @@ pub(crate) fn run(args: &CriteriaArgs) -> Result<String> {
     if let Some(path) = &args.plot {
         let processed =
             raildyn::criteria::process(&run, &settings).map_err(|e| anyhow!("--plot: {e}"))?;
-        super::criteria_plot::write(path, &processed, &assessment)?;
+        let samples = raildyn::criteria::filtered_samples(&run, &settings)
+            .map_err(|e| anyhow!("--plot: {e}"))?;
+        super::criteria_plot::write(
+            path,
+            &processed,
+            &samples,
+            run.sampling().distance(),
+            &assessment,
+        )?;
     }
     let sample_rate = run.sampling().sample_rate();
     if args.json {

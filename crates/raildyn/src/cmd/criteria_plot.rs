@@ -1,9 +1,11 @@
-//! `raildyn criteria --plot FILE.svg`: the 2 m means of Y/Q and ΔQ/Q0 against distance, one line
-//! per wheel, with the section's bounds, each wheel's 99.85 % percentile over the section (dashed)
-//! and the Y/Q limit (red). Plain SVG, no plotting dependency.
+//! `raildyn criteria --plot FILE.svg`: the filtered Y/Q and ΔQ/Q0 against distance, one colour
+//! per wheel — the per-sample signals (light, decimated to the smallest and largest value per
+//! pixel column so that no peak is lost) under their 2 m means (solid) — with the section's
+//! bounds, each wheel's 99.85 % percentile over the section (dashed) and the limits (red). Plain
+//! SVG, no plotting dependency; the signals come from `raildyn::criteria::filtered_samples`.
 
 use anyhow::{Context, Result};
-use raildyn::criteria::{Assessment, Processed, Windowed};
+use raildyn::criteria::{Assessment, Processed, WheelSamples, Windowed};
 use raildyn::format::significant;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -17,8 +19,67 @@ const COLOURS: [&str; 8] = [
 
 struct Panel<'a> {
     title: &'a str,
-    series: Vec<(&'a Windowed, String, f64)>,
+    /// Per wheel: the 2 m means, the per-sample values, the label and the p99.85.
+    series: Vec<(&'a Windowed, &'a [f64], String, f64)>,
     limit: Option<f64>,
+}
+
+/// A pixel column of a decimated trace: its index and the (sample index, value) of its smallest
+/// and largest value.
+type Column = (i64, (usize, f64), (usize, f64));
+
+/// The per-sample trace as SVG polylines in pixels: per pixel column the first, smallest and
+/// largest value in sample order (so that peaks survive the decimation), broken where a value
+/// is undefined (a lifted wheel's Y/Q).
+fn decimated(
+    distance: &[f64],
+    values: &[f64],
+    sx: impl Fn(f64) -> f64,
+    sy: impl Fn(f64) -> f64,
+) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut points = String::new();
+    // The current column: its index and its (sample index, value) at the extremes.
+    let mut column: Option<Column> = None;
+    let flush = |points: &mut String, column: &mut Option<Column>| {
+        if let Some((c, lo, hi)) = column.take() {
+            let x = c as f64 + 0.5;
+            let (first, second) = if lo.0 <= hi.0 { (lo, hi) } else { (hi, lo) };
+            let _ = write!(points, "{x:.1},{:.1} ", sy(first.1));
+            if second.0 != first.0 {
+                let _ = write!(points, "{x:.1},{:.1} ", sy(second.1));
+            }
+        }
+    };
+    for (i, (&d, &v)) in distance.iter().zip(values).enumerate() {
+        if !v.is_finite() {
+            flush(&mut points, &mut column);
+            if !points.is_empty() {
+                lines.push(std::mem::take(&mut points));
+            }
+            continue;
+        }
+        let c = sx(d).floor() as i64;
+        match &mut column {
+            Some((current, lo, hi)) if *current == c => {
+                if v < lo.1 {
+                    *lo = (i, v);
+                }
+                if v > hi.1 {
+                    *hi = (i, v);
+                }
+            }
+            _ => {
+                flush(&mut points, &mut column);
+                column = Some((c, (i, v), (i, v)));
+            }
+        }
+    }
+    flush(&mut points, &mut column);
+    if !points.is_empty() {
+        lines.push(points);
+    }
+    lines
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -34,17 +95,26 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// Write the plot of `processed` with the statistics of `assessment`.
-pub(crate) fn write(path: &Path, processed: &Processed, assessment: &Assessment) -> Result<()> {
+/// Write the plot of `processed` and the per-sample `samples` (at `distance` [m]) with the
+/// statistics of `assessment`.
+pub(crate) fn write(
+    path: &Path,
+    processed: &Processed,
+    samples: &[WheelSamples],
+    distance: &[f64],
+    assessment: &Assessment,
+) -> Result<()> {
     let y_over_q = Panel {
-        title: "Y/Q [-], 2 m means",
+        title: "Y/Q [-]: filtered samples (light), 2 m means (solid)",
         series: processed
             .wheels
             .iter()
+            .zip(samples)
             .zip(&assessment.wheels)
-            .map(|(w, a)| {
+            .map(|((w, s), a)| {
                 (
                     &w.y_over_q,
+                    s.y_over_q.as_slice(),
                     w.wheel.to_string(),
                     a.y_over_q.statistics.p99_85,
                 )
@@ -56,14 +126,16 @@ pub(crate) fn write(path: &Path, processed: &Processed, assessment: &Assessment)
             .and_then(|a| a.y_over_q.limit.map(|l| l.value())),
     };
     let unloading = Panel {
-        title: "ΔQ/Q0 [-], 2 m means",
+        title: "ΔQ/Q0 [-]: filtered samples (light), 2 m means (solid)",
         series: processed
             .wheels
             .iter()
+            .zip(samples)
             .zip(&assessment.wheels)
-            .map(|(w, a)| {
+            .map(|((w, s), a)| {
                 (
                     &w.delta_q_over_q0,
+                    s.delta_q_over_q0.as_slice(),
                     w.wheel.to_string(),
                     a.delta_q_over_q0.statistics.p99_85,
                 )
@@ -78,7 +150,9 @@ pub(crate) fn write(path: &Path, processed: &Processed, assessment: &Assessment)
         processed
             .wheels
             .iter()
-            .flat_map(|w| w.y_over_q.centres.iter().copied()),
+            .flat_map(|w| w.y_over_q.centres.iter().copied())
+            .chain(distance.first().copied())
+            .chain(distance.last().copied()),
     );
     let height = 2.0 * (PANEL + MARGIN) + MARGIN;
     let mut svg = String::new();
@@ -93,7 +167,7 @@ pub(crate) fn write(path: &Path, processed: &Processed, assessment: &Assessment)
             panel
                 .series
                 .iter()
-                .flat_map(|(w, _, p)| w.means.iter().copied().chain([*p]))
+                .flat_map(|(w, s, _, p)| w.means.iter().chain(s.iter()).copied().chain([*p]))
                 .chain(panel.limit),
         );
         let sx = |x: f64| MARGIN + (x - x0) / (x1 - x0) * (WIDTH - 2.0 * MARGIN);
@@ -148,7 +222,17 @@ pub(crate) fn write(path: &Path, processed: &Processed, assessment: &Assessment)
                 y = sy(limit)
             );
         }
-        for (i, (w, label, p99)) in panel.series.iter().enumerate() {
+        // The per-sample signals first, so that the means are drawn over them.
+        for (i, (_, values, _, _)) in panel.series.iter().enumerate() {
+            let colour = COLOURS[i % COLOURS.len()];
+            for points in decimated(distance, values, sx, sy) {
+                let _ = writeln!(
+                    svg,
+                    r#"<polyline class="samples" fill="none" stroke="{colour}" stroke-opacity="0.3" stroke-width="0.8" points="{points}"/>"#
+                );
+            }
+        }
+        for (i, (w, _, label, p99)) in panel.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
             let mut points = String::new();
             for (c, m) in w.centres.iter().zip(&w.means) {
@@ -158,7 +242,7 @@ pub(crate) fn write(path: &Path, processed: &Processed, assessment: &Assessment)
             }
             let _ = writeln!(
                 svg,
-                r#"<polyline fill="none" stroke="{colour}" stroke-width="1.2" points="{points}"/>"#
+                r#"<polyline class="means" fill="none" stroke="{colour}" stroke-width="1.2" points="{points}"/>"#
             );
             let _ = writeln!(
                 svg,
