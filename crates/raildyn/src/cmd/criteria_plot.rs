@@ -5,7 +5,9 @@
 //! SVG, no plotting dependency; the signals come from `raildyn::criteria::filtered_samples`.
 
 use anyhow::{Context, Result};
-use raildyn::criteria::{Assessment, Processed, WheelSamples, Windowed};
+use raildyn::criteria::{
+    Assessed, Assessment, Processed, WheelAssessment, WheelSamples, WheelSeries, Windowed,
+};
 use raildyn::format::significant;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -95,6 +97,45 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The panel of one quantity: `pick` chooses, per wheel, its 2 m means, its per-sample values and
+/// its assessment; the limit is the first wheel's.
+fn panel<'a>(
+    title: &'a str,
+    processed: &'a Processed,
+    samples: &'a [WheelSamples],
+    assessment: &'a Assessment,
+    pick: impl Fn(
+        &'a WheelSeries,
+        &'a WheelSamples,
+        &'a WheelAssessment,
+    ) -> (&'a Windowed, &'a Vec<f64>, &'a Assessed),
+) -> Panel<'a> {
+    let mut limit = None;
+    let series = processed
+        .wheels
+        .iter()
+        .zip(samples)
+        .zip(&assessment.wheels)
+        .enumerate()
+        .map(|(k, ((w, s), a))| {
+            let (means, values, assessed) = pick(w, s, a);
+            if k == 0 {
+                limit = assessed.limit.map(|l| l.value());
+            }
+            (
+                means,
+                values.as_slice(),
+                w.wheel.to_string(),
+                assessed.statistics.p99_85,
+            )
+        })
+        .collect();
+    Panel {
+        title,
+        series,
+        limit,
+    }
+}
 /// Write the plot of `processed` and the per-sample `samples` (at `distance` [m]) with the
 /// statistics of `assessment`.
 pub(crate) fn write(
@@ -104,48 +145,20 @@ pub(crate) fn write(
     distance: &[f64],
     assessment: &Assessment,
 ) -> Result<()> {
-    let y_over_q = Panel {
-        title: "Y/Q [-]: filtered samples (light), 2 m means (solid)",
-        series: processed
-            .wheels
-            .iter()
-            .zip(samples)
-            .zip(&assessment.wheels)
-            .map(|((w, s), a)| {
-                (
-                    &w.y_over_q,
-                    s.y_over_q.as_slice(),
-                    w.wheel.to_string(),
-                    a.y_over_q.statistics.p99_85,
-                )
-            })
-            .collect(),
-        limit: assessment
-            .wheels
-            .first()
-            .and_then(|a| a.y_over_q.limit.map(|l| l.value())),
-    };
-    let unloading = Panel {
-        title: "ΔQ/Q0 [-]: filtered samples (light), 2 m means (solid)",
-        series: processed
-            .wheels
-            .iter()
-            .zip(samples)
-            .zip(&assessment.wheels)
-            .map(|((w, s), a)| {
-                (
-                    &w.delta_q_over_q0,
-                    s.delta_q_over_q0.as_slice(),
-                    w.wheel.to_string(),
-                    a.delta_q_over_q0.statistics.p99_85,
-                )
-            })
-            .collect(),
-        limit: assessment
-            .wheels
-            .first()
-            .and_then(|a| a.delta_q_over_q0.limit.map(|l| l.value())),
-    };
+    let y_over_q = panel(
+        "Y/Q [-]: filtered samples (light), 2 m means (solid)",
+        processed,
+        samples,
+        assessment,
+        |w, s, a| (&w.y_over_q, &s.y_over_q, &a.y_over_q),
+    );
+    let unloading = panel(
+        "ΔQ/Q0 [-]: filtered samples (light), 2 m means (solid)",
+        processed,
+        samples,
+        assessment,
+        |w, s, a| (&w.delta_q_over_q0, &s.delta_q_over_q0, &a.delta_q_over_q0),
+    );
     let (x0, x1) = range(
         processed
             .wheels
