@@ -328,6 +328,9 @@ pub struct WheelsetTrack {
     right: Side,
     nominal_radii: (f64, f64),
     roll_model: RollModel,
+    /// Whether the two sides are mirror images (equal wheels, rails and radii): the geometry at
+    /// −y is then the mirror image of that at y.
+    symmetric: bool,
 }
 
 /// The wheels, rails and dimensions of a [`WheelsetTrack`].
@@ -380,23 +383,27 @@ impl WheelsetTrack {
                 value: spec.gauge,
             });
         }
+        let left = Side::new(
+            spec.left_wheel,
+            spec.left_rail,
+            spec.gauge,
+            spec.flange_back,
+            spec.left_radius,
+        );
+        let right = Side::new(
+            spec.right_wheel,
+            spec.right_rail,
+            spec.gauge,
+            spec.flange_back,
+            spec.right_radius,
+        );
+        let symmetric = left == right;
         Ok(Self {
-            left: Side::new(
-                spec.left_wheel,
-                spec.left_rail,
-                spec.gauge,
-                spec.flange_back,
-                spec.left_radius,
-            ),
-            right: Side::new(
-                spec.right_wheel,
-                spec.right_rail,
-                spec.gauge,
-                spec.flange_back,
-                spec.right_radius,
-            ),
+            left,
+            right,
             nominal_radii: (spec.left_radius, spec.right_radius),
             roll_model: RollModel::default(),
+            symmetric,
         })
     }
 
@@ -566,8 +573,28 @@ impl WheelsetTrack {
         Ok((phi, f, l, r, iterations))
     }
 
+    /// Whether the two sides are mirror images of each other — equal wheel profiles, rail
+    /// profiles and nominal radii — so that the geometry at −y is the mirror image of that at y.
+    pub fn is_symmetric(&self) -> bool {
+        self.symmetric
+    }
+
     /// Δr(y) at `count` displacements from `from` to `to` [m] (inclusive), continuing the roll
     /// search from point to point.
+    ///
+    /// The displacements are yₖ = from + (to − from)·k/(count − 1) in the lower half of the range
+    /// and yₖ = to − (to − from)·(count − 1 − k)/(count − 1) in the upper half: both ends are
+    /// exact, and a range symmetric about 0 gives y₍count−1−k₎ = −yₖ to the bit.
+    ///
+    /// # Mirror images
+    /// On a symmetric wheelset and track ([`WheelsetTrack::is_symmetric`]) the contact at −y is
+    /// that at y mirrored: the left and right contacts exchanged, Δr and φ negated. A point whose
+    /// mirror −yₖ was already solved in the sweep is taken from it instead of being solved again,
+    /// which halves the work of a range symmetric about 0. With [`RollModel::Neglected`] this is
+    /// the direct result to the bit (each side is lowered onto its rail on its own, and the right
+    /// side at y is computed exactly as the left at −y); with [`RollModel::Solved`] the mirrored
+    /// roll satisfies the roll equation to the same tolerance ([`ROLL_TOLERANCE`]) as a direct
+    /// solution, and makes Δr(−y) = −Δr(y) exact, as the symmetry requires.
     ///
     /// # Errors
     /// As [`WheelsetTrack::contact_at`]; [`ContactError::InvalidGeometry`] for a non-finite or
@@ -580,14 +607,42 @@ impl WheelsetTrack {
                 value: to,
             });
         }
-        let mut out = Vec::with_capacity(count);
-        let (mut roll, mut previous_roll) = (0.0, 0.0);
+        let last = count - 1;
+        // Exact at both ends, and antisymmetric to the bit about the middle of a range symmetric
+        // about 0: fl(−a − b) = −fl(a + b).
+        #[allow(clippy::cast_precision_loss)]
+        let at = |k: usize| {
+            if 2 * k <= last {
+                from + (to - from) * k as f64 / last as f64
+            } else {
+                to - (to - from) * (last - k) as f64 / last as f64
+            }
+        };
+        let mut out: Vec<GeometryPoint> = Vec::with_capacity(count);
+        let (mut roll, mut previous_roll, mut solved) = (0.0, 0.0, 0_usize);
         let mut hint = None;
         let mut scratch = (Scratch::default(), Scratch::default());
         for k in 0..count {
-            let y = from + (to - from) * k as f64 / (count - 1) as f64;
-            // Linear extrapolation of the roll from the last two points.
-            let guess = if k >= 2 {
+            let y = at(k);
+            // The mirror image −y, when it is a point already solved.
+            #[allow(clippy::float_cmp)]
+            let mirror = (self.symmetric && last - k < k)
+                .then(|| &out[last - k])
+                .filter(|m| m.displacement == -y);
+            if let Some(m) = mirror {
+                let p = GeometryPoint {
+                    displacement: y,
+                    delta_r: -m.delta_r,
+                    roll: -m.roll,
+                    left: m.right,
+                    right: m.left,
+                    ..*m
+                };
+                out.push(p);
+                continue;
+            }
+            // Linear extrapolation of the roll from the last two points solved.
+            let guess = if solved >= 2 {
                 2.0 * roll - previous_roll
             } else {
                 roll
@@ -596,6 +651,7 @@ impl WheelsetTrack {
             hint = Some(etas);
             previous_roll = roll;
             roll = p.roll;
+            solved += 1;
             out.push(p);
         }
         Ok(out)
@@ -987,8 +1043,8 @@ mod tests {
         WheelProfile::new(Profile::new(y, z).expect("valid")).expect("has a flange")
     }
 
-    fn track<'a>(w: &'a WheelProfile, r: &'a RailProfile) -> WheelsetTrack {
-        WheelsetTrack::new(&WheelsetTrackSpec {
+    fn spec<'a>(w: &'a WheelProfile, r: &'a RailProfile) -> WheelsetTrackSpec<'a> {
+        WheelsetTrackSpec {
             left_wheel: w,
             right_wheel: w,
             left_rail: r,
@@ -997,8 +1053,11 @@ mod tests {
             flange_back: 1.360,
             left_radius: 0.46,
             right_radius: 0.46,
-        })
-        .expect("valid track")
+        }
+    }
+
+    fn track(w: &WheelProfile, r: &RailProfile) -> WheelsetTrack {
+        WheelsetTrack::new(&spec(w, r)).expect("valid track")
     }
 
     /// The exhaustive search the branch-and-bound [`touch`] must equal: every wheel vertex
@@ -1160,6 +1219,65 @@ mod tests {
         }
     }
 
+    /// A range symmetric about 0 gives exactly antisymmetric displacements with exact ends, and
+    /// on a symmetric wheelset with the roll neglected the mirrored half of the sweep is, to the
+    /// bit, what solving each point gives; with the roll solved Δr(−y) = −Δr(y) exactly.
+    #[test]
+    #[allow(clippy::float_cmp)]
+    fn mirrored_sweep_is_the_direct_result() {
+        let w = s1002_wheel().unwrap();
+        let r = rail_head(RailHead::R60E1, Inclination::OneIn(40.0)).unwrap();
+        let t = track(&w, &r);
+        assert!(t.is_symmetric());
+        let neglected = t.clone().with_roll_model(RollModel::Neglected);
+        for count in [181, 200] {
+            let sweep = neglected.sweep(-0.009, 0.009, count).unwrap();
+            assert_eq!(sweep[0].displacement, -0.009);
+            assert_eq!(sweep[count - 1].displacement, 0.009);
+            for (k, p) in sweep.iter().enumerate() {
+                assert_eq!(p.displacement, -sweep[count - 1 - k].displacement);
+                assert_eq!(
+                    *p,
+                    neglected.contact_at(p.displacement, 0.0).unwrap(),
+                    "{k}"
+                );
+            }
+        }
+        let solved = t.sweep(-0.009, 0.009, 181).unwrap();
+        // All but the middle point (y = 0, its own mirror image, solved to the tolerance).
+        for (p, m) in solved
+            .iter()
+            .zip(solved.iter().rev())
+            .filter(|(p, _)| p.displacement != 0.0)
+        {
+            assert_eq!(p.delta_r, -m.delta_r);
+            assert_eq!(p.roll, -m.roll);
+            assert_eq!(p.left, m.right);
+            assert!(p.residual <= ROLL_TOLERANCE);
+        }
+    }
+
+    /// Unequal sides are solved point by point: with the roll neglected the sweep is the direct
+    /// result to the bit.
+    #[test]
+    #[allow(clippy::float_cmp)]
+    fn unequal_sides_are_not_mirrored() {
+        let w = s1002_wheel().unwrap();
+        let r = rail_head(RailHead::R60E1, Inclination::OneIn(40.0)).unwrap();
+        let t = WheelsetTrack::new(&WheelsetTrackSpec {
+            right_radius: 0.459,
+            ..spec(&w, &r)
+        })
+        .unwrap()
+        .with_roll_model(RollModel::Neglected);
+        assert!(!t.is_symmetric());
+        let sweep = t.sweep(-0.009, 0.009, 181).unwrap();
+        for p in &sweep {
+            assert_eq!(*p, t.contact_at(p.displacement, 0.0).unwrap());
+        }
+        assert!((sweep[0].delta_r + sweep[180].delta_r).abs() > 1e-4);
+    }
+
     /// Unequal radii (EN 15302's 920/918 mm): centred, Δr(0) is the 1 mm radius difference
     /// amplified by the roll φ ≈ Δr/(2l) it causes, which shifts both contacts towards the larger
     /// wheel's flange (as in `cone_with_roll_follows_the_linear_theory`, a factor
@@ -1170,14 +1288,8 @@ mod tests {
         let w = s1002_wheel().unwrap();
         let r = rail_head(RailHead::R60E1, Inclination::OneIn(40.0)).unwrap();
         let t = WheelsetTrack::new(&WheelsetTrackSpec {
-            left_wheel: &w,
-            right_wheel: &w,
-            left_rail: &r,
-            right_rail: &r,
-            gauge: 1.435,
-            flange_back: 1.360,
-            left_radius: 0.460,
             right_radius: 0.459,
+            ..spec(&w, &r)
         })
         .unwrap();
         let p = t.contact_at(0.0, 0.0).unwrap();

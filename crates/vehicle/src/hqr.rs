@@ -9,8 +9,13 @@
 //! blocked eigensolver. The balancing keeps its row and column sums up to date instead of
 //! recomputing them, and the elimination applies each step's column operations as one
 //! contiguous dot product per row; the QR sweeps are EISPACK's, touching the active block only.
-//! Eigenvectors, when needed, come from [`inverse_iteration`]. Results are cross-checked against
-//! faer's solver in the tests.
+//! Divisions are kept off the hot paths: a Householder reflector is that of any multiple of its
+//! vector, so the shift search (the first column of (H − σ₁)(H − σ₂) at each candidate row)
+//! divides nothing and the bulge's column is rescaled only when its squares leave the normal
+//! range; the elimination multiplies by the pivot's reciprocal. The whole kernel is compiled a
+//! second time for AVX2 and chosen at run time (`pulp`): the same operations in the same order,
+//! so the same bits, on wider vectors. Eigenvectors, when needed, come from
+//! [`inverse_iteration`]. Results are cross-checked against faer's solver in the tests.
 
 use crate::modal::Complex;
 
@@ -19,6 +24,12 @@ const MAX_ITERATIONS: usize = 30;
 
 /// The radix of the balancing factors: powers of 2 scale without rounding error.
 const RADIX: f64 = 2.0;
+
+/// Squared norms of a reflector's (p, q, r) within which it needs no rescaling: far from the
+/// underflow and overflow of the squares.
+const SAFE_MIN: f64 = 1e-280;
+/// See [`SAFE_MIN`].
+const SAFE_MAX: f64 = 1e280;
 
 /// Reusable buffers for the eigenvalues of n×n matrices, so that a speed sweep allocates nothing
 /// per matrix.
@@ -67,16 +78,47 @@ impl Workspace {
         if n == 0 {
             return true;
         }
-        sums(a, n, &mut self.rows, &mut self.columns);
-        balance(a, n, &mut self.rows, &mut self.columns);
-        hessenberg(a, n, &mut self.multipliers);
         out.resize(n, (0.0, 0.0));
+        pulp::Arch::new().dispatch(Reduce {
+            a,
+            n,
+            workspace: self,
+            out,
+        })
+    }
+}
+
+/// The balancing, the reduction to Hessenberg form and the QR iteration of one matrix, compiled for the best
+/// instruction set the processor has (AVX2 and FMA where present, chosen at run time by
+/// `pulp`): the same arithmetic, wider vectors.
+struct Reduce<'a> {
+    a: &'a mut [f64],
+    n: usize,
+    workspace: &'a mut Workspace,
+    out: &'a mut [Complex],
+}
+
+impl pulp::WithSimd for Reduce<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> bool {
+        let Self {
+            a,
+            n,
+            workspace: w,
+            out,
+        } = self;
+        sums(a, n, &mut w.rows, &mut w.columns);
+        balance(a, n, &mut w.rows, &mut w.columns);
+        hessenberg(a, n, &mut w.multipliers);
         hqr(a, n, out)
     }
 }
 
 /// Off-diagonal row and column sums Σ_j≠i |a_ij|, Σ_i≠j |a_ij| of the m×m matrix `a`, in one
 /// contiguous pass.
+#[inline(always)]
 fn sums(a: &[f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
     let (rows, columns) = (&mut rows[..m], &mut columns[..m]);
     rows.fill(0.0);
@@ -97,6 +139,7 @@ fn sums(a: &[f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
 /// norms (Parlett–Reinsch, as EISPACK's `balanc`), from its off-diagonal sums ([`sums`]), kept
 /// up to date as rows and columns are scaled. Powers of 2 scale without rounding: the
 /// eigenvalues are exactly those of the input.
+#[inline(always)]
 fn balance(a: &mut [f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
     let sqrdx = RADIX * RADIX;
     let mut done = false;
@@ -149,6 +192,7 @@ fn balance(a: &mut [f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
 /// (EISPACK's `elmhes`): per column, N⁻¹·A·N with N = I + Σᵢ yᵢ·eᵢ·eₘᵀ, the row operations
 /// first, then the column operations as one dot product per row (the Gauss transforms of one
 /// step commute). Entries below the subdiagonal are set to zero.
+#[inline(always)]
 fn hessenberg(a: &mut [f64], n: usize, multipliers: &mut [f64]) {
     for m in 1..n.saturating_sub(1) {
         let mut x: f64 = 0.0;
@@ -171,12 +215,15 @@ fn hessenberg(a: &mut [f64], n: usize, multipliers: &mut [f64]) {
             continue;
         }
         let mut any = false;
+        // |y| ≤ 1 by the pivoting; the reciprocal is exact enough unless x is subnormal.
+        let inverse = 1.0 / x;
+        let finite = inverse.is_finite();
         let (head, tail) = a.split_at_mut((m + 1) * n);
         let pivot_row = &head[m * n + m..(m + 1) * n];
         for (row, yi) in tail.chunks_exact_mut(n).zip(&mut multipliers[m + 1..n]) {
             let v = row[m - 1];
             row[m - 1] = 0.0;
-            *yi = v / x;
+            *yi = if finite { v * inverse } else { v / x };
             if v != 0.0 {
                 any = true;
                 let t = *yi;
@@ -197,6 +244,7 @@ fn hessenberg(a: &mut [f64], n: usize, multipliers: &mut [f64]) {
 }
 
 /// Σ xᵢ·yᵢ with four partial sums (independent chains the processor can overlap).
+#[inline(always)]
 fn dot(x: &[f64], y: &[f64]) -> f64 {
     let mut s = [0.0; 4];
     let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
@@ -232,6 +280,7 @@ pub fn eigenvalues_in_place(a: &mut [f64], n: usize) -> Option<Vec<Complex>> {
     clippy::too_many_lines,
     clippy::similar_names
 )]
+#[inline(always)]
 fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
     if n == 0 {
         return true;
@@ -311,17 +360,17 @@ fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
             // Form the shift and look for two consecutive small subdiagonal elements.
             let mut m = nn - 2;
             let (mut p, mut q, mut r);
+            // The first column of (H − σ₁)(H − σ₂) at row m, times h_(m+1,m): the direction
+            // is what matters, so the search divides nothing, and only the chosen (p, q, r) is
+            // normalised.
             loop {
                 let z = a[m * n + m];
                 r = x - z;
                 let s = y - z;
-                p = (r * s - ww) / a[(m + 1) * n + m] + a[m * n + m + 1];
-                q = a[(m + 1) * n + m + 1] - z - r - s;
-                r = a[(m + 2) * n + m + 1];
-                let s = p.abs() + q.abs() + r.abs();
-                p /= s;
-                q /= s;
-                r /= s;
+                let h = a[(m + 1) * n + m];
+                p = (r * s - ww) + a[m * n + m + 1] * h;
+                q = (a[(m + 1) * n + m + 1] - z - r - s) * h;
+                r = a[(m + 2) * n + m + 1] * h;
                 if m == l {
                     break;
                 }
@@ -333,6 +382,10 @@ fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
                 }
                 m -= 1;
             }
+            let scale = 1.0 / (p.abs() + q.abs() + r.abs());
+            p *= scale;
+            q *= scale;
+            r *= scale;
             for i in (m + 2)..=nn {
                 a[i * n + i - 2] = 0.0;
                 if i != m + 2 {
@@ -342,28 +395,39 @@ fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
             // Double QR step on rows l..nn and columns m..nn.
             for k in m..nn {
                 let three = k + 1 != nn;
-                if k != m {
-                    p = a[k * n + k - 1];
-                    q = a[(k + 1) * n + k - 1];
-                    r = if three { a[(k + 2) * n + k - 1] } else { 0.0 };
-                    x = p.abs() + q.abs() + r.abs();
-                    if x != 0.0 {
-                        let inv = 1.0 / x;
-                        p *= inv;
-                        q *= inv;
-                        r *= inv;
-                    }
-                }
-                let s = (p * p + q * q + r * r).sqrt().copysign(p);
-                if s == 0.0 {
-                    continue;
-                }
+                // The reflector of (p, q, r) is that of any multiple: the bulge's column is
+                // used as it is, rescaled only when its squares would leave the normal range.
+                let s;
                 if k == m {
+                    s = (p * p + q * q + r * r).sqrt().copysign(p);
+                    if s == 0.0 {
+                        continue;
+                    }
                     if l != m {
                         a[k * n + k - 1] = -a[k * n + k - 1];
                     }
                 } else {
-                    a[k * n + k - 1] = -s * x;
+                    p = a[k * n + k - 1];
+                    q = a[(k + 1) * n + k - 1];
+                    r = if three { a[(k + 2) * n + k - 1] } else { 0.0 };
+                    let squares = p * p + q * q + r * r;
+                    if squares > SAFE_MIN && squares < SAFE_MAX {
+                        s = squares.sqrt().copysign(p);
+                        a[k * n + k - 1] = -s;
+                    } else {
+                        x = p.abs() + q.abs() + r.abs();
+                        if x != 0.0 {
+                            let inv = 1.0 / x;
+                            p *= inv;
+                            q *= inv;
+                            r *= inv;
+                        }
+                        s = (p * p + q * q + r * r).sqrt().copysign(p);
+                        if s == 0.0 {
+                            continue;
+                        }
+                        a[k * n + k - 1] = -s * x;
+                    }
                 }
                 // Reciprocals: one division each on the sweep's serial path.
                 p += s;

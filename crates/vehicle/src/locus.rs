@@ -21,7 +21,9 @@
 //! nearest eigenvalue is clear of rivals (within 1e-6 of the prediction, or no other within the
 //! factor 4) and wanted by no other branch takes it — what the greedy assignment would give it.
 //! The rest are assigned among themselves; eigenvectors are computed only for near ties, by
-//! inverse iteration on the second-order form (an n×n complex solve per vector).
+//! inverse iteration on the second-order form (an n×n complex solve per vector); those of the
+//! new speed are kept, by branch, for the next speed's ties, where they are the previous
+//! speed's.
 //!
 //! The speed range is cut into one contiguous chunk per thread (rayon), each tracked on its own.
 //! A chunk also solves the eight speeds before its first one; the eigenvalues there are the
@@ -248,14 +250,17 @@ fn greedy(cost: &[(f64, f64)], rows: &[Complex], columns: &[Complex]) -> Vec<usi
     assignment
 }
 
+/// State eigenvectors by branch or by eigenvalue, where computed.
+type Vectors = Vec<Option<Vec<Complex>>>;
+
 /// Buffers of one chunk's sweep.
 struct Tracker<'a> {
     model: &'a Assembled,
     dense: Vec<f64>,
     hqr: hqr::Workspace,
     predicted: Vec<Complex>,
-    /// |λⱼ|² of the eigenvalues being assigned.
-    sizes: Vec<f64>,
+    /// 1/|λⱼ|² of the eigenvalues being assigned (infinite for λ = 0).
+    inverse_sizes: Vec<f64>,
     /// Squared relative distances from the predictions, m×m.
     cost: Vec<f64>,
     /// Each branch's nearest eigenvalue.
@@ -264,6 +269,9 @@ struct Tracker<'a> {
     settled: Vec<bool>,
     /// How many branches have each eigenvalue as their nearest.
     claims: Vec<usize>,
+    /// State eigenvectors computed for near ties at the last speed tracked, by branch, and that
+    /// speed [m/s]: the next speed's ties need them again, at what is then the previous speed.
+    vectors: (f64, Vectors),
 }
 
 impl<'a> Tracker<'a> {
@@ -274,11 +282,12 @@ impl<'a> Tracker<'a> {
             dense: Vec::with_capacity(m * m),
             hqr: hqr::Workspace::new(m),
             predicted: Vec::with_capacity(m),
-            sizes: Vec::with_capacity(m),
+            inverse_sizes: Vec::with_capacity(m),
             cost: vec![0.0; m * m],
             nearest: vec![0; m],
             settled: vec![false; m],
             claims: vec![0; m],
+            vectors: (f64::NAN, vec![None; m]),
         }
     }
 
@@ -330,19 +339,21 @@ impl<'a> Tracker<'a> {
         }
         let floor = spectral_floor(prev, next);
         let floor2 = floor * floor;
-        self.sizes.clear();
-        self.sizes
-            .extend(next.iter().map(|l| l.0 * l.0 + l.1 * l.1));
+        // d/max(|p|², |λ|²) as d·min(1/|p|², 1/|λ|²): 2m divisions per speed instead of m².
+        self.inverse_sizes.clear();
+        self.inverse_sizes
+            .extend(next.iter().map(|l| 1.0 / (l.0 * l.0 + l.1 * l.1)));
         // Each branch's nearest eigenvalue by squared relative distance, and whether it is clear:
         // within PREDICTED of the prediction, or no rival within TIE of it.
         self.claims.fill(0);
         for (i, p) in self.predicted.iter().enumerate() {
             let row = &mut self.cost[i * m..(i + 1) * m];
-            let pp = (p.0 * p.0 + p.1 * p.1).max(floor2);
+            let inverse_pp = 1.0 / (p.0 * p.0 + p.1 * p.1).max(floor2);
             let (mut best, mut second, mut at) = (f64::INFINITY, f64::INFINITY, 0);
-            for (j, ((l, c), s)) in next.iter().zip(row.iter_mut()).zip(&self.sizes).enumerate() {
+            let candidates = next.iter().zip(row.iter_mut()).zip(&self.inverse_sizes);
+            for (j, ((l, c), inverse_s)) in candidates.enumerate() {
                 let d = (p.0 - l.0) * (p.0 - l.0) + (p.1 - l.1) * (p.1 - l.1);
-                *c = d / pp.max(*s);
+                *c = d * inverse_pp.min(*inverse_s);
                 if *c < best {
                     second = best;
                     best = *c;
@@ -370,11 +381,28 @@ impl<'a> Tracker<'a> {
                 rows.push(i);
             }
         }
+        // The vectors of the previous speed, if those are what the cache holds.
+        #[allow(clippy::float_cmp)]
+        let mut cached = if self.vectors.0 == prev_speed {
+            std::mem::replace(&mut self.vectors.1, vec![None; m])
+        } else {
+            self.vectors.1.iter_mut().for_each(|v| *v = None);
+            vec![None; m]
+        };
+        self.vectors.0 = speed;
         if !rows.is_empty() {
             let columns: Vec<usize> = (0..m).filter(|&j| !taken[j]).collect();
-            let local = self.settle((prev_speed, prev), speed, next, &rows, &columns, floor)?;
+            let (local, mut next_vectors) = self.settle(
+                (prev_speed, prev),
+                speed,
+                next,
+                (&rows, &columns),
+                floor,
+                &mut cached,
+            )?;
             for (&i, j) in rows.iter().zip(local) {
                 assignment[i] = columns[j];
+                self.vectors.1[i] = next_vectors[j].take();
             }
         }
         Ok(assignment.into_iter().map(|j| next[j]).collect())
@@ -382,16 +410,18 @@ impl<'a> Tracker<'a> {
 
     /// Assign the branches `rows` to the eigenvalues `columns` of `next`: relative costs, the
     /// eigenvector parallelism of near ties added, greedy from the lowest cost. Returns, per
-    /// row, its index into `columns`.
+    /// row, its index into `columns`, and the state eigenvectors computed at `speed`, per
+    /// column. `previous_vectors` holds, by branch, those known at the previous speed; the
+    /// ones computed here are added to it.
     fn settle(
         &mut self,
         (prev_speed, prev): (f64, &[Complex]),
         speed: f64,
         next: &[Complex],
-        rows: &[usize],
-        columns: &[usize],
+        (rows, columns): (&[usize], &[usize]),
         floor: f64,
-    ) -> Result<Vec<usize>> {
+        previous_vectors: &mut [Option<Vec<Complex>>],
+    ) -> Result<(Vec<usize>, Vectors)> {
         let (m, r) = (prev.len(), rows.len());
         let dof = self.model.dof();
         let mut cost: Vec<(f64, f64)> = rows
@@ -401,7 +431,7 @@ impl<'a> Tracker<'a> {
             .collect();
         // Near ties: add the loss of eigenvector parallelism 1 − |⟨v_i, v_j⟩|, with the state
         // eigenvectors at the two speeds, computed only when a tie occurs.
-        let mut matrices: Option<(Vec<f64>, Vec<f64>)> = None;
+        let (mut previous_matrix, mut next_matrix) = (Vec::new(), Vec::new());
         let mut next_vectors: Vec<Option<Vec<Complex>>> = vec![None; r];
         for (a, &i) in rows.iter().enumerate() {
             let row: Vec<f64> = cost[a * r..(a + 1) * r].iter().map(|c| c.0).collect();
@@ -427,19 +457,22 @@ impl<'a> Tracker<'a> {
             if spread <= DEGENERATE {
                 continue;
             }
-            if matrices.is_none() {
-                let (mut sp, mut sn) = (Vec::new(), Vec::new());
-                self.model.state_matrix_into(prev_speed, &mut sp)?;
-                self.model.state_matrix_into(speed, &mut sn)?;
-                matrices = Some((sp, sn));
+            if previous_vectors[i].is_none() {
+                if previous_matrix.is_empty() {
+                    self.model
+                        .state_matrix_into(prev_speed, &mut previous_matrix)?;
+                }
+                previous_vectors[i] = Some(state_eigenvector(&previous_matrix, dof, prev[i]));
             }
-            let Some((sp, sn)) = &matrices else {
+            if next_matrix.is_empty() {
+                self.model.state_matrix_into(speed, &mut next_matrix)?;
+            }
+            let Some(vi) = &previous_vectors[i] else {
                 continue;
             };
-            let vi = state_eigenvector(sp, dof, prev[i]);
             for b in ties {
                 let vj = next_vectors[b]
-                    .get_or_insert_with(|| state_eigenvector(sn, dof, next[columns[b]]));
+                    .get_or_insert_with(|| state_eigenvector(&next_matrix, dof, next[columns[b]]));
                 let (mut re, mut im) = (0.0, 0.0);
                 for (x, y) in vi.iter().zip(vj.iter()) {
                     re += x.0 * y.0 + x.1 * y.1;
@@ -450,7 +483,7 @@ impl<'a> Tracker<'a> {
         }
         let row_values: Vec<Complex> = rows.iter().map(|&i| self.predicted[i]).collect();
         let column_values: Vec<Complex> = columns.iter().map(|&j| next[j]).collect();
-        Ok(greedy(&cost, &row_values, &column_values))
+        Ok((greedy(&cost, &row_values, &column_values), next_vectors))
     }
 }
 

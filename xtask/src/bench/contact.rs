@@ -19,13 +19,16 @@ fn profile(name: &str) -> Result<Profile> {
 
 /// `contact/delta-r-1000pt`: Δr(y) over ±10 mm at 0.01 mm steps (2001 positions) for EN 15302
 /// wheel A on rail A, 1000 points each, roll neglected (the EN 15302 convention, the default of
-/// `raildyn conicity`); `contact/delta-r-1000pt-roll-solved`: the same with the roll solved (the
-/// rigid wheelset); `contact/conicity-curve`: tan γe at 1–10 mm in 0.1 mm steps (91 amplitudes,
+/// `raildyn conicity`); the wheelset is symmetric, so the sweep solves y ≥ 0 and mirrors the rest
+/// ([`WheelsetTrack::sweep`]). `contact/delta-r-1000pt-asymmetric`: the same with wheel B on the
+/// right, where no mirror image exists and every point is solved.
+/// `contact/delta-r-1000pt-roll-solved`: the symmetric case with the roll solved (the rigid
+/// wheelset); `contact/conicity-curve`: tan γe at 1–10 mm in 0.1 mm steps (91 amplitudes,
 /// reference method) from the roll-solved Δr table.
 pub(super) fn kernels() -> Result<Vec<Kernel>> {
     let wheel = WheelProfile::new(profile("RUIC519A.dat")?)?;
     let rail = RailProfile::in_track_frame(profile("SUIC519A.dat")?)?;
-    let track = WheelsetTrack::new(&WheelsetTrackSpec {
+    let spec = WheelsetTrackSpec {
         left_wheel: &wheel,
         right_wheel: &wheel,
         left_rail: &rail,
@@ -34,8 +37,15 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
         flange_back: 1.360,
         left_radius: 0.46,
         right_radius: 0.46,
-    })?;
+    };
+    let track = WheelsetTrack::new(&spec)?;
     let translated = track.clone().with_roll_model(RollModel::Neglected);
+    let wheel_b = WheelProfile::new(profile("RUIC519B.dat")?)?;
+    let asymmetric = WheelsetTrack::new(&WheelsetTrackSpec {
+        right_wheel: &wheel_b,
+        ..spec
+    })?
+    .with_roll_model(RollModel::Neglected);
     // A wider table so that 10 mm amplitudes stay inside it (reference method: turning points
     // within ±2ŷ of the centre).
     let wide = DeltaRTable::from_geometry(&track.sweep(-0.012, 0.012, 2401)?)?;
@@ -46,6 +56,12 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
             name: "contact/delta-r-1000pt",
             run: Box::new(move || {
                 black_box(translated.sweep(black_box(-0.010), 0.010, 2001).ok());
+            }),
+        },
+        Kernel {
+            name: "contact/delta-r-1000pt-asymmetric",
+            run: Box::new(move || {
+                black_box(asymmetric.sweep(black_box(-0.010), 0.010, 2001).ok());
             }),
         },
         Kernel {
