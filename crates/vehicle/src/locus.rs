@@ -349,19 +349,21 @@ impl<'a> Tracker<'a> {
         for (i, p) in self.predicted.iter().enumerate() {
             let row = &mut self.cost[i * m..(i + 1) * m];
             let inverse_pp = 1.0 / (p.0 * p.0 + p.1 * p.1).max(floor2);
-            let (mut best, mut second, mut at) = (f64::INFINITY, f64::INFINITY, 0);
+            // Three branch-free passes (they vectorise): the costs, the smallest and its first
+            // index, the smallest of the others.
             let candidates = next.iter().zip(row.iter_mut()).zip(&self.inverse_sizes);
-            for (j, ((l, c), inverse_s)) in candidates.enumerate() {
+            for ((l, c), inverse_s) in candidates {
                 let d = (p.0 - l.0) * (p.0 - l.0) + (p.1 - l.1) * (p.1 - l.1);
                 *c = d * inverse_pp.min(*inverse_s);
-                if *c < best {
-                    second = best;
-                    best = *c;
-                    at = j;
-                } else if *c < second {
-                    second = *c;
-                }
             }
+            let best = row.iter().fold(f64::INFINITY, |b, &c| b.min(c));
+            #[allow(clippy::float_cmp)]
+            let at = row.iter().position(|&c| c == best).unwrap_or(0);
+            let second =
+                row.iter().enumerate().fold(
+                    f64::INFINITY,
+                    |b, (j, &c)| if j == at { b } else { b.min(c) },
+                );
             self.nearest[i] = at;
             self.settled[i] = best <= PREDICTED * PREDICTED || second > TIE * TIE * best;
             self.claims[at] += 1;

@@ -19,12 +19,79 @@ const W: f64 = 720.0;
 const H: f64 = 480.0;
 const M: f64 = 72.0;
 
-fn nice_range(lo: f64, hi: f64) -> (f64, f64) {
-    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
-        return (lo.min(hi) - 1.0, lo.max(hi) + 1.0);
+/// An axis: its range and its ticks, each with its label.
+#[derive(Debug, PartialEq)]
+struct Axis {
+    /// Lower end (the first tick).
+    from: f64,
+    /// Upper end (the last tick).
+    to: f64,
+    /// Tick values and labels.
+    ticks: Vec<(f64, String)>,
+}
+
+/// The axis over data from `lo` to `hi`: the range padded by 5 % (not across 0; ±1 around a
+/// single value),
+/// then widened to whole multiples of a step of 1, 2 or 5 × 10ᵏ giving about five intervals
+/// (Heckbert's "nice numbers", *Graphics Gems* I, 1990). Labels have the step's decimals, so
+/// they read 0.02, 0.04 … rather than the float noise of 0.04000000001; very small or large
+/// steps fall back to the significant digits of [`significant`].
+fn axis(lo: f64, hi: f64) -> Axis {
+    let (lo, hi) = if !(lo.is_finite() && hi.is_finite()) {
+        (-1.0, 1.0)
+    } else if hi <= lo {
+        (lo.min(hi) - 1.0, lo.max(hi) + 1.0)
+    } else {
+        // The padding does not cross zero: data ≥ 0 keeps an axis ≥ 0.
+        let pad = 0.05 * (hi - lo);
+        let from = if lo >= 0.0 {
+            (lo - pad).max(0.0)
+        } else {
+            lo - pad
+        };
+        let to = if hi <= 0.0 {
+            (hi + pad).min(0.0)
+        } else {
+            hi + pad
+        };
+        (from, to)
+    };
+    let raw = (hi - lo) / 5.0;
+    let magnitude = 10_f64.powf(raw.log10().floor());
+    let fraction = raw / magnitude;
+    let step = magnitude
+        * if fraction < 1.5 {
+            1.0
+        } else if fraction < 3.5 {
+            2.0
+        } else if fraction < 7.5 {
+            5.0
+        } else {
+            10.0
+        };
+    let (first, last) = ((lo / step).floor(), (hi / step).ceil());
+    // Decimals of the step (1, 2 or 5 × 10ᵏ): −k for k < 0.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let plain = (1e-4..1e6).contains(&step);
+    #[allow(clippy::cast_possible_truncation)]
+    let ticks = (first as i64..=last as i64)
+        .map(|k| {
+            #[allow(clippy::cast_precision_loss)]
+            let v = k as f64 * step;
+            let label = if plain {
+                format!("{v:.decimals$}")
+            } else {
+                significant(v)
+            };
+            (v, label)
+        })
+        .collect();
+    Axis {
+        from: first * step,
+        to: last * step,
+        ticks,
     }
-    let pad = 0.05 * (hi - lo);
-    (lo - pad, hi + pad)
 }
 
 /// An SVG document with axes, ticks and the series as polylines.
@@ -51,8 +118,8 @@ pub(crate) fn svg(
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    let (x0, x1) = nice_range(x0, x1);
-    let (y0, y1) = nice_range(y0, y1);
+    let (x_axis, y_axis) = (axis(x0, x1), axis(y0, y1));
+    let (x0, x1, y0, y1) = (x_axis.from, x_axis.to, y_axis.from, y_axis.to);
     let sx = |x: f64| M + (x - x0) / (x1 - x0) * (W - 2.0 * M);
     let sy = |y: f64| H - M - (y - y0) / (y1 - y0) * (H - 2.0 * M);
     let mut s = String::new();
@@ -72,22 +139,20 @@ pub(crate) fn svg(
         W - 2.0 * M,
         H - 2.0 * M
     );
-    for k in 0..=5 {
-        let fx = x0 + (x1 - x0) * f64::from(k) / 5.0;
-        let fy = y0 + (y1 - y0) * f64::from(k) / 5.0;
+    for (fx, label) in &x_axis.ticks {
         let _ = writeln!(
             s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-            sx(fx),
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{label}</text>"#,
+            sx(*fx),
             H - M + 18.0,
-            significant(fx)
         );
+    }
+    for (fy, label) in &y_axis.ticks {
         let _ = writeln!(
             s,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{label}</text>"#,
             M - 6.0,
-            sy(fy) + 4.0,
-            significant(fy)
+            sy(*fy) + 4.0,
         );
     }
     if y0 < 0.0 && y1 > 0.0 {
@@ -223,4 +288,46 @@ pub(crate) fn side_by_side(left: &str, right: &str) -> String {
         inner(left, 0.0),
         inner(right, W)
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn labels(a: &Axis) -> Vec<&str> {
+        a.ticks.iter().map(|t| t.1.as_str()).collect()
+    }
+
+    #[test]
+    fn ticks_are_round_multiples_of_a_nice_step() {
+        // 0…4.3 padded to 0…4.515 (not below 0): step 1, axis 0…5.
+        let a = axis(0.0, 4.3);
+        assert_eq!(labels(&a), ["0", "1", "2", "3", "4", "5"]);
+        assert!(a.from.abs() < 1e-12 && (a.to - 5.0).abs() < 1e-12);
+        // −3.2…−0.5 padded to −3.335…−0.365: step 0.5, axis −3.5…0.
+        let a = axis(-3.2, -0.5);
+        assert_eq!(
+            labels(&a),
+            [
+                "-3.5", "-3.0", "-2.5", "-2.0", "-1.5", "-1.0", "-0.5", "0.0"
+            ]
+        );
+        // A span of 0.06: step 0.01, two decimals, no float noise.
+        let a = axis(-0.0123, 0.0456);
+        assert_eq!(labels(&a)[..3], ["-0.02", "-0.01", "0.00"]);
+        assert!(a.ticks.iter().all(|t| t.1.len() <= 5), "{a:?}");
+        // A single value, and no data at all.
+        assert_eq!(labels(&axis(3.0, 3.0)), ["2.0", "2.5", "3.0", "3.5", "4.0"]);
+        assert_eq!(
+            labels(&axis(f64::INFINITY, f64::NEG_INFINITY)),
+            ["-1.0", "-0.5", "0.0", "0.5", "1.0"]
+        );
+    }
+
+    #[test]
+    fn extreme_steps_keep_significant_digits() {
+        let a = axis(0.0, 3e-6);
+        assert!(a.ticks.len() >= 4 && a.ticks.len() <= 9, "{a:?}");
+        assert!(a.ticks.iter().all(|t| t.1.len() < 12), "{a:?}");
+    }
 }
