@@ -193,6 +193,27 @@ fn stitch(known: &[Vec<Complex>], lead: &[Vec<Complex>]) -> Vec<usize> {
     }
 }
 
+/// The smallest of `values` (∞ for none; NaN ignored), over four independent running minima.
+fn smallest(values: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; 4];
+    let chunks = values.chunks_exact(4);
+    for &c in chunks.remainder() {
+        if c < lanes[0] {
+            lanes[0] = c;
+        }
+    }
+    for chunk in chunks {
+        for (l, &c) in lanes.iter_mut().zip(chunk) {
+            if c < *l {
+                *l = c;
+            }
+        }
+    }
+    lanes
+        .iter()
+        .fold(f64::INFINITY, |b, &l| if l < b { l } else { b })
+}
+
 /// 1e-6 of the largest |λ| of two spectra: the distance scale of eigenvalues near zero.
 fn spectral_floor(a: &[Complex], b: &[Complex]) -> f64 {
     let scale = a
@@ -356,14 +377,10 @@ impl<'a> Tracker<'a> {
                 let d = (p.0 - l.0) * (p.0 - l.0) + (p.1 - l.1) * (p.1 - l.1);
                 *c = d * inverse_pp.min(*inverse_s);
             }
-            let best = row.iter().fold(f64::INFINITY, |b, &c| b.min(c));
+            let best = smallest(row);
             #[allow(clippy::float_cmp)]
             let at = row.iter().position(|&c| c == best).unwrap_or(0);
-            let second =
-                row.iter().enumerate().fold(
-                    f64::INFINITY,
-                    |b, (j, &c)| if j == at { b } else { b.min(c) },
-                );
+            let second = smallest(&row[..at]).min(smallest(&row[at + 1..]));
             self.nearest[i] = at;
             self.settled[i] = best <= PREDICTED * PREDICTED || second > TIE * TIE * best;
             self.claims[at] += 1;
