@@ -199,6 +199,16 @@ const QUANTITIES: usize = 7;
 /// four 128-bit registers.
 const LANES: usize = 8;
 
+/// A wheelset's four force channels in lane order: Y_L, Q_L, Y_R, Q_R [N].
+fn wheelset_channels<'a>(left: &'a WheelChannels, right: &'a WheelChannels) -> [&'a [f64]; 4] {
+    [
+        &left.lateral,
+        &left.vertical,
+        &right.lateral,
+        &right.vertical,
+    ]
+}
+
 /// The seven quantities at one sample `[Y_L, Q_L, Y_R, Q_R]` (filtered), in lanes 0–6.
 #[inline(always)]
 fn quantities(v: [f64; 4], q0: [f64; 2]) -> [f64; LANES] {
@@ -339,12 +349,7 @@ pub fn filtered_samples(run: &Run, settings: &Settings) -> Result<Vec<WheelSampl
     let mut out = Vec::with_capacity(run.wheels().len());
     for pair in run.wheels().chunks_exact(2) {
         let (left, right) = (&pair[0], &pair[1]);
-        let channels: [&[f64]; 4] = [
-            &left.lateral,
-            &left.vertical,
-            &right.lateral,
-            &right.vertical,
-        ];
+        let channels = wheelset_channels(left, right);
         let mut filtered: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
         filter.apply_lanes(channels, &mut filtered, settings.mode)?;
         let q0 = [left.static_load, right.static_load];
@@ -466,12 +471,7 @@ impl Chain {
         // Wheels are sorted with complete wheelsets: pairs (L, R).
         for pair in run.wheels().chunks_exact(2) {
             let (left, right) = (&pair[0], &pair[1]);
-            let channels: [&[f64]; 4] = [
-                &left.lateral,
-                &left.vertical,
-                &right.lateral,
-                &right.vertical,
-            ];
+            let channels = wheelset_channels(left, right);
             // Extended sample e (scipy odd extension): 2·x0 − x[pad − e], x[e − pad], 2·x_{n−1} − ….
             let extended = |e: usize| -> [f64; 4] {
                 std::array::from_fn(|l| {

@@ -568,6 +568,26 @@ pub(crate) fn null_vector(mut m: Vec<Complex>, n: usize, scale: f64) -> Vec<Comp
     solve(&x)
 }
 
+/// The largest |(A·v − λ·v)ᵢ| of the real n×n matrix `a` (row-major) and a complex pair
+/// (λ, v): how far (λ, v) is from an eigenpair (the tests' check; NaN if any entry is).
+#[cfg(test)]
+pub(crate) fn residual(a: &[f64], n: usize, lambda: Complex, v: &[Complex]) -> f64 {
+    (0..n)
+        .map(|i| {
+            let (mut re, mut im) = (
+                -lambda.0 * v[i].0 + lambda.1 * v[i].1,
+                -lambda.0 * v[i].1 - lambda.1 * v[i].0,
+            );
+            for j in 0..n {
+                re += a[i * n + j] * v[j].0;
+                im += a[i * n + j] * v[j].1;
+            }
+            re.hypot(im)
+        })
+        // A NaN entry makes the whole residual NaN, so that no bound passes it.
+        .fold(0.0, |m: f64, r| if r > m || r.is_nan() { r } else { m })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -665,17 +685,8 @@ mod tests {
             // Inverse iteration returns an eigenvector: ‖A v − λ v‖ small.
             let lambda = ours[n - 1];
             let v = inverse_iteration(&a, n, lambda);
-            for i in 0..n {
-                let (mut re, mut im) = (
-                    -lambda.0 * v[i].0 + lambda.1 * v[i].1,
-                    -lambda.0 * v[i].1 - lambda.1 * v[i].0,
-                );
-                for j in 0..n {
-                    re += a[i * n + j] * v[j].0;
-                    im += a[i * n + j] * v[j].1;
-                }
-                assert!(re.hypot(im) < 1e-8 * scale, "n = {n}: residual {re} {im}");
-            }
+            let worst = residual(&a, n, lambda, &v);
+            assert!(worst < 1e-8 * scale, "n = {n}: residual {worst}");
         }
     }
 }

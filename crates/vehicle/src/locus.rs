@@ -402,12 +402,10 @@ impl<'a> Tracker<'a> {
         }
         // The vectors of the previous speed, if those are what the cache holds.
         #[allow(clippy::float_cmp)]
-        let mut cached = if self.vectors.0 == prev_speed {
-            std::mem::replace(&mut self.vectors.1, vec![None; m])
-        } else {
+        if self.vectors.0 != prev_speed {
             self.vectors.1.iter_mut().for_each(|v| *v = None);
-            vec![None; m]
-        };
+        }
+        let mut cached = std::mem::replace(&mut self.vectors.1, vec![None; m]);
         self.vectors.0 = speed;
         if !rows.is_empty() {
             let columns: Vec<usize> = (0..m).filter(|&j| !taken[j]).collect();

@@ -384,17 +384,8 @@ mod tests {
                 .expect("faer");
             for (mu, reference) in pairs {
                 let v = state_eigenvector(&s, model.dof(), mu);
-                for i in 0..n {
-                    let (mut re, mut im) = (
-                        -mu.0 * v[i].0 + mu.1 * v[i].1,
-                        -mu.0 * v[i].1 - mu.1 * v[i].0,
-                    );
-                    for j in 0..n {
-                        re += s[i * n + j] * v[j].0;
-                        im += s[i * n + j] * v[j].1;
-                    }
-                    assert!(re.hypot(im) <= RESIDUAL * norm, "V = {speed}, λ = {mu:?}");
-                }
+                let worst = crate::hqr::residual(&s, n, mu, &v);
+                assert!(worst <= RESIDUAL * norm, "V = {speed}, λ = {mu:?}");
                 let (mut re, mut im) = (0.0, 0.0);
                 for (a, b) in reference.iter().zip(&v) {
                     re += a.0 * b.0 + a.1 * b.1;
