@@ -256,10 +256,10 @@ pub(crate) fn check_data(model: &Model, points: &[Vec<f64>], response: &[f64]) -
             });
         }
     }
-    if let Some(&first) = response.first() {
-        if response.iter().all(|&y| y.to_bits() == first.to_bits()) {
-            return Err(DoeRsmError::ConstantResponse(first));
-        }
+    if let Some(&first) = response.first()
+        && response.iter().all(|&y| y.to_bits() == first.to_bits())
+    {
+        return Err(DoeRsmError::ConstantResponse(first));
     }
     Ok(())
 }

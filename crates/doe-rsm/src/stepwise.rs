@@ -276,33 +276,32 @@ pub fn stepwise(
     let mut ls = fit_terms(upper, &terms, points, response)?;
     for _ in 0..options.max_steps {
         if let Some((c, f, p)) = best_candidate(&terms, &candidates, &ls, points, options.hierarchy)
+            && p < options.p_enter
         {
-            if p < options.p_enter {
-                let t = candidates.remove(c);
-                steps.push(Step {
-                    action: Action::Add,
-                    term: t.name(upper.factors()),
-                    f,
-                    p,
-                });
-                terms.push(t);
-                ls = fit_terms(upper, &terms, points, response)?;
-                continue;
-            }
+            let t = candidates.remove(c);
+            steps.push(Step {
+                action: Action::Add,
+                term: t.name(upper.factors()),
+                f,
+                p,
+            });
+            terms.push(t);
+            ls = fit_terms(upper, &terms, points, response)?;
+            continue;
         }
-        if let Some((j, f, p)) = worst_term(&terms, &ls, n, options.hierarchy) {
-            if p > options.p_remove {
-                let t = terms.remove(j);
-                steps.push(Step {
-                    action: Action::Remove,
-                    term: t.name(upper.factors()),
-                    f,
-                    p,
-                });
-                candidates.push(t);
-                ls = fit_terms(upper, &terms, points, response)?;
-                continue;
-            }
+        if let Some((j, f, p)) = worst_term(&terms, &ls, n, options.hierarchy)
+            && p > options.p_remove
+        {
+            let t = terms.remove(j);
+            steps.push(Step {
+                action: Action::Remove,
+                term: t.name(upper.factors()),
+                f,
+                p,
+            });
+            candidates.push(t);
+            ls = fit_terms(upper, &terms, points, response)?;
+            continue;
         }
         termination = Termination::Converged;
         break;

@@ -7,11 +7,13 @@
 //! later crossings (re-stabilisation, further instabilities) are listed. Failure to converge is
 //! reported as data ([`Termination`]), not as an error.
 //!
-//! g needs eigenvalues only ([`crate::hqr`]); the scan's speeds are independent and solved in
-//! parallel (rayon), as are the brackets' refinements. The one eigenvector, of the mode at the
+//! g needs eigenvalues only ([`crate::hqr`]); the scan's speeds are independent and solved eight
+//! at a time, the QR iteration in lockstep on vector lanes, the batches in parallel (rayon); the
+//! brackets' refinements, one speed after the other, also run in parallel. The one eigenvector, of the mode at the
 //! critical speed, comes from inverse iteration on the second-order form.
 
 use crate::error::{Result, VehicleError};
+use crate::lanes::{LANES, SpeedBatches};
 use crate::modal::{self, Complex, Eigensolver, Mode, ModeKind, classify};
 use crate::model::Assembled;
 use rayon::prelude::*;
@@ -130,15 +132,21 @@ impl<'a> Margin<'a> {
         self.evaluations += 1;
         self.solver
             .eigenvalues_into(self.model, speed, &mut self.values)?;
-        let scale = spectral_scale(&self.values);
-        let mut best = (f64::NEG_INFINITY, 0.0);
-        for &l in &self.values {
-            if classify(l, scale) == ModeKind::Oscillatory && l.1 > 0.0 && l.0 > best.0 {
-                best = (l.0, l.1);
-            }
-        }
-        Ok(best)
+        Ok(margin_of(&self.values))
     }
+}
+
+/// g = max Re λ over the oscillatory eigenvalues of a spectrum, and the ω of the eigenvalue that
+/// sets it; −∞ when none is oscillatory.
+fn margin_of(values: &[Complex]) -> (f64, f64) {
+    let scale = spectral_scale(values);
+    let mut best = (f64::NEG_INFINITY, 0.0);
+    for &l in values {
+        if classify(l, scale) == ModeKind::Oscillatory && l.1 > 0.0 && l.0 > best.0 {
+            best = (l.0, l.1);
+        }
+    }
+    best
 }
 
 /// The largest |λ| of a spectrum [1/s].
@@ -172,10 +180,22 @@ pub fn critical_speed(model: &Assembled, options: &SearchOptions) -> Result<Crit
             }
         })
         .collect();
+    // The scan in batches of LANES speeds (lockstep QR), the batches in parallel.
     let margins: Vec<f64> = scan
-        .par_iter()
-        .map_init(|| Margin::new(model), |g, &v| g.at(v).map(|m| m.0))
-        .collect::<Result<_>>()?;
+        .par_chunks(LANES)
+        .map_init(
+            || (SpeedBatches::new(model), Vec::new()),
+            |(batch, values), speeds| {
+                (0..speeds.len())
+                    .map(|k| {
+                        batch.solve(speeds, k, values)?;
+                        Ok(margin_of(values).0)
+                    })
+                    .collect::<Result<Vec<f64>>>()
+            },
+        )
+        .collect::<Result<Vec<_>>>()?
+        .concat();
     let mut evaluations = scan.len();
     let brackets: Vec<((f64, f64), (f64, f64))> = scan
         .iter()

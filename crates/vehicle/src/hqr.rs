@@ -15,7 +15,9 @@
 //! range; the elimination multiplies by the pivot's reciprocal. The whole kernel is compiled a
 //! second time for AVX2 and chosen at run time (`pulp`): the same operations in the same order,
 //! so the same bits, on wider vectors. Eigenvectors, when needed, come from
-//! [`inverse_iteration`]. Results are cross-checked against faer's solver in the tests.
+//! [`inverse_iteration`]. Results are cross-checked against faer's solver in the tests. A root
+//! locus runs these same steps on eight neighbouring speeds at once, in lockstep, one vector
+//! lane per matrix (the crate's private `lanes` module, [`crate::locus`]).
 
 use crate::modal::Complex;
 

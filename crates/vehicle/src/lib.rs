@@ -102,6 +102,7 @@ mod error;
 pub mod file;
 pub mod hqr;
 pub mod kinematic;
+mod lanes;
 pub mod locus;
 pub mod modal;
 pub mod model;

@@ -17,7 +17,9 @@
 //! linear prediction at a 0.1 m/s step cannot tell apart without eigenvectors at most speeds.
 //!
 //! # Work
-//! Most speeds need eigenvalues only ([`crate::hqr`], no allocation per speed): a branch whose
+//! Most speeds need eigenvalues only, solved eight neighbouring speeds at a time: the QR
+//! iteration of [`crate::hqr`] run in lockstep, one vector lane per speed, so that every update
+//! of a sweep is a full vector operation (no allocation per speed). A branch whose
 //! nearest eigenvalue is clear of rivals (within 1e-6 of the prediction, or no other within the
 //! factor 4) and wanted by no other branch takes it — what the greedy assignment would give it.
 //! The rest are assigned among themselves; eigenvectors are computed only for near ties, by
@@ -25,16 +27,17 @@
 //! new speed are kept, by branch, for the next speed's ties, where they are the previous
 //! speed's.
 //!
-//! The speed range is cut into one contiguous chunk per thread (rayon), each tracked on its own.
-//! A chunk also solves the eight speeds before its first one; the eigenvalues there are the
-//! previous chunk's, to the bit (an eigenvalue is a function of its matrix alone,
-//! [`crate::hqr::Workspace`]), and matching the branches over the last four of them — the
+//! The speed range is cut into one contiguous chunk per thread (rayon), each tracked on its own,
+//! at a multiple of eight speeds. A chunk also solves the eight speeds before its first one; the
+//! eigenvalues there are the previous chunk's, to the bit (an eigenvalue is a function of its
+//! batch of eight speeds, `speeds[8j..8j + 8]`, whichever chunk solves it), and matching the
+//! branches over the last four of them — the
 //! history its predictions go on from — stitches the chunk to the previous one. The result is
 //! the single sweep's wherever the tracking is unambiguous; eigenvalues closer than 1e-6
 //! (relative), matched without eigenvectors, may take each other's branches.
 
 use crate::error::{Result, VehicleError};
-use crate::hqr;
+use crate::lanes::{LANES, SpeedBatches};
 use crate::modal::{Complex, state_eigenvector};
 use crate::model::Assembled;
 use rayon::prelude::*;
@@ -92,8 +95,18 @@ pub fn root_locus(model: &Assembled, speeds: &[f64]) -> Result<RootLocus> {
     }
     let count = speeds.len();
     let chunks = rayon::current_num_threads().min(count / MIN_CHUNK).max(1);
+    // Chunks begin on batch boundaries, so that no batch is solved twice.
     let bounds: Vec<(usize, usize)> = (0..chunks)
-        .map(|c| (c * count / chunks, (c + 1) * count / chunks))
+        .map(|c| {
+            let edge = |c: usize| {
+                if c == chunks {
+                    count
+                } else {
+                    c * count / chunks / LANES * LANES
+                }
+            };
+            (edge(c), edge(c + 1))
+        })
         .collect();
     let parts: Vec<Chunk> = bounds
         .par_iter()
@@ -152,8 +165,9 @@ fn solve_chunk(model: &Assembled, speeds: &[f64], start: usize, end: usize) -> R
     let mut tracker = Tracker::new(model);
     let mut out: Vec<Vec<Complex>> = Vec::with_capacity(end - first);
     let mut raw = Vec::with_capacity(2 * model.dof());
+    let mut batch = SpeedBatches::new(model);
     for k in first..end {
-        tracker.solve(speeds[k], &mut raw)?;
+        batch.solve(speeds, k, &mut raw)?;
         let ordered = if out.is_empty() {
             raw.clone()
         } else {
@@ -172,7 +186,7 @@ fn solve_chunk(model: &Assembled, speeds: &[f64], start: usize, end: usize) -> R
 }
 
 /// The chunk-local branch that continues each branch already placed: `known` and `lead` hold the
-/// same speeds' eigenvalues (equal, as each is a function of its matrix alone), and branches are
+/// same speeds' eigenvalues (equal, as each is a function of its batch alone), and branches are
 /// matched by their summed distance over the last [`HISTORY`] of those speeds — the history the
 /// chunk's predictions go on from.
 fn stitch(known: &[Vec<Complex>], lead: &[Vec<Complex>]) -> Vec<usize> {
@@ -277,8 +291,6 @@ type Vectors = Vec<Option<Vec<Complex>>>;
 /// Buffers of one chunk's sweep.
 struct Tracker<'a> {
     model: &'a Assembled,
-    dense: Vec<f64>,
-    hqr: hqr::Workspace,
     predicted: Vec<Complex>,
     /// 1/|λⱼ|² of the eigenvalues being assigned (infinite for λ = 0).
     inverse_sizes: Vec<f64>,
@@ -300,8 +312,6 @@ impl<'a> Tracker<'a> {
         let m = 2 * model.dof();
         Self {
             model,
-            dense: Vec::with_capacity(m * m),
-            hqr: hqr::Workspace::new(m),
             predicted: Vec::with_capacity(m),
             inverse_sizes: Vec::with_capacity(m),
             cost: vec![0.0; m * m],
@@ -309,16 +319,6 @@ impl<'a> Tracker<'a> {
             settled: vec![false; m],
             claims: vec![0; m],
             vectors: (f64::NAN, vec![None; m]),
-        }
-    }
-
-    /// The eigenvalues at speed V [m/s], in the solver's order.
-    fn solve(&mut self, speed: f64, out: &mut Vec<Complex>) -> Result<()> {
-        self.model.state_matrix_into(speed, &mut self.dense)?;
-        if self.hqr.eigenvalues(&mut self.dense, out) {
-            Ok(())
-        } else {
-            Err(VehicleError::EigenFailure { speed })
         }
     }
 
@@ -551,8 +551,8 @@ mod tests {
 
     #[test]
     fn chunks_stitch_into_one_continuous_locus() {
-        // An eigenvalue is a function of its matrix alone, so each speed's eigenvalues are the
-        // same bits however the range is cut. The stitch must not add a jump: at every step no
+        // An eigenvalue is a function of its batch of eight speeds alone, so each speed's
+        // eigenvalues are the same bits however the range is cut. The stitch must not add a jump: at every step no
         // branch of the chunked locus moves further than the furthest-moving branch of the
         // single sweep. (Branch by branch the two may differ where the tracking is ambiguous:
         // pairs of eigenvalues closer than PREDICTED, 1e-6 relative — the two bogies of the full

@@ -66,18 +66,18 @@ pub(crate) fn run(args: &FilterArgs) -> Result<String> {
     })?;
     let table = read_csv("--input", &args.input)?;
     let rows = table.columns.first().map_or(0, Vec::len);
-    if let Some(time) = table.column("time") {
-        if rows >= 2 {
-            let rate = (rows - 1) as f64 / (time[rows - 1] - time[0]);
-            // A NaN rate (a constant time column) fails too.
-            let matches = (rate - args.sample_rate).abs() <= RATE_MATCH * args.sample_rate;
-            if !matches {
-                bail!(
-                    "--sample-rate: {} Hz, but the time column is sampled at {} Hz",
-                    args.sample_rate,
-                    significant(rate)
-                );
-            }
+    if let Some(time) = table.column("time")
+        && rows >= 2
+    {
+        let rate = (rows - 1) as f64 / (time[rows - 1] - time[0]);
+        // A NaN rate (a constant time column) fails too.
+        let matches = (rate - args.sample_rate).abs() <= RATE_MATCH * args.sample_rate;
+        if !matches {
+            bail!(
+                "--sample-rate: {} Hz, but the time column is sampled at {} Hz",
+                args.sample_rate,
+                significant(rate)
+            );
         }
     }
     let mode = if args.low_pass.causal {

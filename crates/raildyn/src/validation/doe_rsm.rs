@@ -184,10 +184,10 @@ pub(super) fn categorical_run(c: &CategoricalRunCase) -> Result<f64, String> {
             ));
         }
         let t = coding.to_natural(run.coded[j]).map_err(|e| e.to_string())?;
-        if let Some(v) = value {
-            if v.to_bits() != t.to_bits() {
-                return Err(format!("runs {:?} disagree: {v} vs {t}", c.ids));
-            }
+        if let Some(v) = value
+            && v.to_bits() != t.to_bits()
+        {
+            return Err(format!("runs {:?} disagree: {v} vs {t}", c.ids));
         }
         value = Some(t);
     }

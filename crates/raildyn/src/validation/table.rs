@@ -92,10 +92,10 @@ pub fn render_table(rows: &[Row]) -> String {
             );
         }
         for r in &rows[start..end] {
-            if r.status != Status::Ok {
-                if let Some(note) = &r.note {
-                    let _ = writeln!(out, "  {} [{}]: {note}", r.case, r.status.label());
-                }
+            if r.status != Status::Ok
+                && let Some(note) = &r.note
+            {
+                let _ = writeln!(out, "  {} [{}]: {note}", r.case, r.status.label());
             }
         }
         out.push('\n');
