@@ -275,31 +275,24 @@ pub fn stepwise(
     let mut termination = Termination::StepLimit;
     let mut ls = fit_terms(upper, &terms, points, response)?;
     for _ in 0..options.max_steps {
+        // Move term `index` of `from` to `to` and record the step.
+        let mut shift = |action, from: &mut Vec<Term>, index, to: &mut Vec<Term>, f, p| {
+            let t: Term = from.remove(index);
+            let term = t.name(upper.factors());
+            steps.push(Step { action, term, f, p });
+            to.push(t);
+        };
         if let Some((c, f, p)) = best_candidate(&terms, &candidates, &ls, points, options.hierarchy)
             && p < options.p_enter
         {
-            let t = candidates.remove(c);
-            steps.push(Step {
-                action: Action::Add,
-                term: t.name(upper.factors()),
-                f,
-                p,
-            });
-            terms.push(t);
+            shift(Action::Add, &mut candidates, c, &mut terms, f, p);
             ls = fit_terms(upper, &terms, points, response)?;
             continue;
         }
         if let Some((j, f, p)) = worst_term(&terms, &ls, n, options.hierarchy)
             && p > options.p_remove
         {
-            let t = terms.remove(j);
-            steps.push(Step {
-                action: Action::Remove,
-                term: t.name(upper.factors()),
-                f,
-                p,
-            });
-            candidates.push(t);
+            shift(Action::Remove, &mut terms, j, &mut candidates, f, p);
             ls = fit_terms(upper, &terms, points, response)?;
             continue;
         }

@@ -143,28 +143,11 @@ fn sums(a: &[f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
 /// eigenvalues are exactly those of the input.
 #[inline(always)]
 fn balance(a: &mut [f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
-    let sqrdx = RADIX * RADIX;
     let mut done = false;
     while !done {
         done = true;
         for i in 0..m {
-            let (mut c, r) = (columns[i], rows[i]);
-            if !(c > 0.0 && r > 0.0) {
-                continue;
-            }
-            let mut g = r / RADIX;
-            let mut f = 1.0;
-            let s = c + r;
-            while c < g {
-                f *= RADIX;
-                c *= sqrdx;
-            }
-            g = r * RADIX;
-            while c > g {
-                f /= RADIX;
-                c /= sqrdx;
-            }
-            if (c + r) / f < 0.95 * s {
+            if let Some(f) = balancing_factor(columns[i], rows[i]) {
                 done = false;
                 let g = 1.0 / f;
                 // Row i by 1/f: its row sum, and each column sum through a_ij.
@@ -188,6 +171,31 @@ fn balance(a: &mut [f64], m: usize, rows: &mut [f64], columns: &mut [f64]) {
             }
         }
     }
+}
+
+/// The power of 2, f, by which balancing scales column i (and row i by 1/f), from its
+/// off-diagonal column and row sums c and r: the f that brings c·f and r/f within a factor 2 of
+/// each other (EISPACK's `balanc`), or `None` when that changes c + r by less than 5 % or a sum
+/// is zero.
+#[inline(always)]
+pub(crate) fn balancing_factor(mut c: f64, r: f64) -> Option<f64> {
+    let sqrdx = RADIX * RADIX;
+    if !(c > 0.0 && r > 0.0) {
+        return None;
+    }
+    let mut g = r / RADIX;
+    let mut f = 1.0;
+    let s = c + r;
+    while c < g {
+        f *= RADIX;
+        c *= sqrdx;
+    }
+    g = r * RADIX;
+    while c > g {
+        f /= RADIX;
+        c /= sqrdx;
+    }
+    ((c + r) / f < 0.95 * s).then_some(f)
 }
 
 /// Reduce the m×m matrix `a` to upper Hessenberg form by Gaussian elimination with pivoting
@@ -325,19 +333,7 @@ fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
             let mut y = a[(nn - 1) * n + nn - 1];
             let mut ww = a[nn * n + nn - 1] * a[(nn - 1) * n + nn];
             if l + 1 == nn {
-                let p = 0.5 * (y - x);
-                let q = p * p + ww;
-                let mut z = q.abs().sqrt();
-                x += t;
-                if q >= 0.0 {
-                    z = p + z.copysign(p);
-                    let second = if z != 0.0 { x - ww / z } else { x + z };
-                    w[nn - 1] = (x + z, 0.0);
-                    w[nn] = (second, 0.0);
-                } else {
-                    w[nn - 1] = (x + p, -z);
-                    w[nn] = (x + p, z);
-                }
+                (w[nn - 1], w[nn]) = block_eigenvalues(x, y, ww, t);
                 if nn < 2 {
                     return true;
                 }
@@ -482,6 +478,24 @@ fn hqr(a: &mut [f64], n: usize, w: &mut [Complex]) -> bool {
                 }
             }
         }
+    }
+}
+
+/// The eigenvalues of a converged 2×2 diagonal block [[y, b], [c, x]] of the Schur form, ww = b·c,
+/// plus the accumulated exceptional shift t (EISPACK's `hqr`): a real pair, the larger in size
+/// first, or a complex pair, positive imaginary part second.
+#[inline(always)]
+pub(crate) fn block_eigenvalues(mut x: f64, y: f64, ww: f64, t: f64) -> (Complex, Complex) {
+    let p = 0.5 * (y - x);
+    let q = p * p + ww;
+    let mut z = q.abs().sqrt();
+    x += t;
+    if q >= 0.0 {
+        z = p + z.copysign(p);
+        let second = if z != 0.0 { x - ww / z } else { x + z };
+        ((x + z, 0.0), (second, 0.0))
+    } else {
+        ((x + p, -z), (x + p, z))
     }
 }
 

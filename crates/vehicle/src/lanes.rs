@@ -58,6 +58,9 @@ pub(crate) struct Batch {
     /// Converged block boundaries: `boundary[d·LANES + lane]` when the bottom d rows of the
     /// active part of `lane` are converged 1×1 and 2×2 blocks ending at a block edge.
     boundary: Vec<bool>,
+    /// Sweeps allowed per eigenvalue ([`MAX_ITERATIONS`]; lowered by the tests to make a batch
+    /// fail).
+    limit: usize,
 }
 
 impl Batch {
@@ -71,19 +74,20 @@ impl Batch {
             multipliers: vec![[0.0; LANES]; n],
             h: vec![[0.0; LANES]; n * n],
             boundary: vec![false; (n + 1) * LANES],
+            limit: MAX_ITERATIONS,
         }
     }
 
-    /// The eigenvalues of the [`LANES`] real n×n matrices `a[lane]` (row-major, each
-    /// overwritten), written to `out[lane]` (n values each, complex pairs adjacent, positive
-    /// imaginary part second), or `false` if a lane's QR iteration does not converge (then
-    /// `out` is unspecified).
+    /// The eigenvalues of the [`LANES`] real n×n matrices `a[lane]` (row-major, left as they
+    /// are), written to `out[lane]` (n values each, complex pairs adjacent, positive imaginary
+    /// part second), or `false` if a lane's QR iteration does not converge (then `out` is
+    /// unspecified).
     ///
     /// # Panics
     /// When a matrix is not n×n (a programming error, not user input).
     pub(crate) fn eigenvalues(
         &mut self,
-        a: &mut [Vec<f64>; LANES],
+        a: &[Vec<f64>; LANES],
         out: &mut [Vec<Complex>; LANES],
     ) -> bool {
         let n = self.n;
@@ -109,6 +113,7 @@ impl Batch {
             columns: &mut self.columns,
             multipliers: &mut self.multipliers,
             boundary: &mut self.boundary,
+            limit: self.limit,
             out,
         })
     }
@@ -159,10 +164,9 @@ impl<'a> SpeedBatches<'a> {
             for (lane, a) in self.matrices.iter_mut().enumerate() {
                 self.model.state_matrix_into(speed(lane), a)?;
             }
-            if !self.lanes.eigenvalues(&mut self.matrices, &mut self.values) {
+            if !self.lanes.eigenvalues(&self.matrices, &mut self.values) {
                 for (lane, values) in self.values.iter_mut().enumerate() {
                     let a = &mut self.matrices[lane];
-                    self.model.state_matrix_into(speed(lane), a)?;
                     if !self.single.eigenvalues(a, values) {
                         return Err(VehicleError::EigenFailure { speed: speed(lane) });
                     }
@@ -184,6 +188,7 @@ struct Lockstep<'a> {
     columns: &'a mut [V],
     multipliers: &'a mut [V],
     boundary: &'a mut [bool],
+    limit: usize,
     out: &'a mut [Vec<Complex>; LANES],
 }
 
@@ -199,11 +204,12 @@ impl pulp::WithSimd for Lockstep<'_> {
             columns,
             multipliers,
             boundary,
+            limit,
             out,
         } = self;
         balance(h, n, rows, columns);
         hessenberg(h, n, multipliers);
-        qr(h, n, boundary, out)
+        qr(h, n, boundary, limit, out)
     }
 }
 
@@ -213,8 +219,6 @@ impl pulp::WithSimd for Lockstep<'_> {
 #[allow(clippy::float_cmp, clippy::needless_range_loop)]
 #[inline(always)]
 fn balance(h: &mut [V], n: usize, rows: &mut [V], columns: &mut [V]) {
-    const RADIX: f64 = 2.0;
-    let sqrdx = RADIX * RADIX;
     // Off-diagonal row and column sums.
     rows.fill([0.0; LANES]);
     columns.fill([0.0; LANES]);
@@ -240,23 +244,7 @@ fn balance(h: &mut [V], n: usize, rows: &mut [V], columns: &mut [V]) {
             let mut f = [1.0; LANES];
             let mut any = false;
             for lane in 0..LANES {
-                let (mut c, r) = (columns[i][lane], rows[i][lane]);
-                if !(c > 0.0 && r > 0.0) {
-                    continue;
-                }
-                let mut g = r / RADIX;
-                let mut fl = 1.0;
-                let s = c + r;
-                while c < g {
-                    fl *= RADIX;
-                    c *= sqrdx;
-                }
-                g = r * RADIX;
-                while c > g {
-                    fl /= RADIX;
-                    c /= sqrdx;
-                }
-                if (c + r) / fl < 0.95 * s {
+                if let Some(fl) = hqr::balancing_factor(columns[i][lane], rows[i][lane]) {
                     f[lane] = fl;
                     any = true;
                 }
@@ -266,12 +254,8 @@ fn balance(h: &mut [V], n: usize, rows: &mut [V], columns: &mut [V]) {
             }
             done = false;
             let mut g = [1.0; LANES];
-            let mut gm = [0.0; LANES];
-            let mut fm = [0.0; LANES];
             for lane in 0..LANES {
                 g[lane] = 1.0 / f[lane];
-                gm[lane] = g[lane] - 1.0;
-                fm[lane] = f[lane] - 1.0;
             }
             // Row i by 1/f: its row sum, and each column sum through a_ij.
             for (j, (x, c)) in h[i * n..(i + 1) * n]
@@ -279,34 +263,33 @@ fn balance(h: &mut [V], n: usize, rows: &mut [V], columns: &mut [V]) {
                 .zip(columns.iter_mut())
                 .enumerate()
             {
-                if j != i {
-                    for lane in 0..LANES {
-                        c[lane] += gm[lane] * x[lane].abs();
-                    }
-                }
-                for lane in 0..LANES {
-                    x[lane] *= g[lane];
-                }
+                rescale(x, c, &g, j != i);
             }
             for lane in 0..LANES {
                 rows[i][lane] *= g[lane];
             }
             // Column i by f: its column sum, and each row sum through a_ji.
             for (j, r) in rows.iter_mut().enumerate() {
-                let x = &mut h[j * n + i];
-                if j != i {
-                    for lane in 0..LANES {
-                        r[lane] += fm[lane] * x[lane].abs();
-                    }
-                }
-                for lane in 0..LANES {
-                    x[lane] *= f[lane];
-                }
+                rescale(&mut h[j * n + i], r, &f, j != i);
             }
             for lane in 0..LANES {
                 columns[i][lane] *= f[lane];
             }
         }
+    }
+}
+
+/// x ← k·x lane by lane, and first, for an off-diagonal x, sum ← sum + (k − 1)·|x|: the row or
+/// column sum through x kept up to date.
+#[inline(always)]
+fn rescale(x: &mut V, sum: &mut V, k: &V, off_diagonal: bool) {
+    if off_diagonal {
+        for lane in 0..LANES {
+            sum[lane] += (k[lane] - 1.0) * x[lane].abs();
+        }
+    }
+    for lane in 0..LANES {
+        x[lane] *= k[lane];
     }
 }
 
@@ -442,7 +425,13 @@ struct Plan {
     clippy::needless_range_loop
 )]
 #[inline(always)]
-fn qr(h: &mut [V], n: usize, boundary: &mut [bool], out: &mut [Vec<Complex>; LANES]) -> bool {
+fn qr(
+    h: &mut [V],
+    n: usize,
+    boundary: &mut [bool],
+    limit: usize,
+    out: &mut [Vec<Complex>; LANES],
+) -> bool {
     let at = |i: usize, j: usize| i * n + j;
     let mut anorm = [0.0; LANES];
     for i in 0..n {
@@ -513,22 +502,10 @@ fn qr(h: &mut [V], n: usize, boundary: &mut [bool], out: &mut [Vec<Complex>; LAN
                         w[r] = (h[at(r, r)][lane] + t[lane], 0.0);
                         row -= 1;
                     } else {
-                        let mut x = h[at(r, r)][lane];
+                        let x = h[at(r, r)][lane];
                         let y = h[at(r - 1, r - 1)][lane];
                         let ww = h[at(r, r - 1)][lane] * h[at(r - 1, r)][lane];
-                        let p = 0.5 * (y - x);
-                        let q = p * p + ww;
-                        let mut z = q.abs().sqrt();
-                        x += t[lane];
-                        if q >= 0.0 {
-                            z = p + z.copysign(p);
-                            let second = if z != 0.0 { x - ww / z } else { x + z };
-                            w[r - 1] = (x + z, 0.0);
-                            w[r] = (second, 0.0);
-                        } else {
-                            w[r - 1] = (x + p, -z);
-                            w[r] = (x + p, z);
-                        }
+                        (w[r - 1], w[r]) = hqr::block_eigenvalues(x, y, ww, t[lane]);
                         row -= 2;
                     }
                 }
@@ -553,7 +530,7 @@ fn qr(h: &mut [V], n: usize, boundary: &mut [bool], out: &mut [Vec<Complex>; LAN
                 last_b[lane] = b;
                 its[lane] = 0;
             }
-            if its[lane] == MAX_ITERATIONS {
+            if its[lane] == limit {
                 return false;
             }
             // b is unconverged: h(b, b−1) and h(b−1, b−2) are not negligible, so b ≥ 2.
@@ -841,7 +818,7 @@ fn qr(h: &mut [V], n: usize, boundary: &mut [bool], out: &mut [Vec<Complex>; LAN
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::file;
+    use crate::paper_vehicle;
 
     /// Backward-stable QR on balanced matrices: eigenvalues to ~1e-12 of the spectral scale.
     const AGREEMENT: f64 = 1e-10;
@@ -866,9 +843,8 @@ mod tests {
     /// [`AGREEMENT`] of the spectral scale. Returns the batch's eigenvalues.
     fn check(mats: &[Vec<f64>; LANES], n: usize) -> [Vec<Complex>; LANES] {
         let mut batch = Batch::new(n);
-        let mut work = mats.clone();
         let mut out: [Vec<Complex>; LANES] = Default::default();
-        assert!(batch.eigenvalues(&mut work, &mut out), "converges");
+        assert!(batch.eigenvalues(mats, &mut out), "converges");
         for (lane, (a, ours)) in mats.iter().zip(&out).enumerate() {
             let mut reference = hqr::eigenvalues_in_place(&mut a.clone(), n).expect("hqr");
             let scale = reference.iter().fold(1.0_f64, |m, c| m.max(c.0.hypot(c.1)));
@@ -952,23 +928,8 @@ mod tests {
 
     #[test]
     fn neighbouring_speeds_of_the_paper_vehicles() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
-        ))
-        .expect("rig fixture");
         for configuration in ["roller-rig", "full-vehicle", "bogie", "wheelset"] {
-            let model = file::parse(
-                &text.replace(
-                    "configuration = \"roller-rig\"",
-                    &format!("configuration = \"{configuration}\""),
-                ),
-                &[],
-            )
-            .expect("valid file")
-            .model()
-            .expect("model")
-            .assemble();
+            let model = paper_vehicle(configuration);
             let n = 2 * model.dof();
             // Creep-dominated, around the critical speeds, fast; and one batch spread wide.
             for speeds in [
@@ -994,16 +955,7 @@ mod tests {
     fn speed_batches_follow_the_speeds_they_are_given() {
         // One buffer over several lists (as a thread of the critical-speed scan takes chunk
         // after chunk): each speed's eigenvalues are its own, never a held batch's.
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
-        ))
-        .expect("rig fixture");
-        let model = file::parse(&text, &[])
-            .expect("valid file")
-            .model()
-            .expect("model")
-            .assemble();
+        let model = paper_vehicle("roller-rig");
         let mut batches = SpeedBatches::new(&model);
         let mut fresh = SpeedBatches::new(&model);
         let (mut got, mut expected) = (Vec::new(), Vec::new());
@@ -1041,6 +993,23 @@ mod tests {
             batches.solve(&[1.0, -1.0], 0, &mut got),
             Err(VehicleError::InvalidSpeed(_))
         ));
+    }
+
+    #[test]
+    fn a_batch_that_fails_in_lockstep_is_solved_speed_by_speed() {
+        let model = paper_vehicle("roller-rig");
+        let mut batches = SpeedBatches::new(&model);
+        // No sweep allowed: every lane gives up at once.
+        batches.lanes.limit = 0;
+        let speeds = [5.0, 6.0, 7.0];
+        let mut got = Vec::new();
+        for (k, &v) in speeds.iter().enumerate() {
+            batches.solve(&speeds, k, &mut got).expect("solved alone");
+            let mut alone = Vec::new();
+            model.state_matrix_into(v, &mut alone).expect("matrix");
+            let reference = hqr::eigenvalues_in_place(&mut alone, 2 * model.dof()).expect("hqr");
+            assert_eq!(got, reference, "the scalar kernel's own result at {v} m/s");
+        }
     }
 
     fn seeded() -> proptest::test_runner::Config {

@@ -79,6 +79,7 @@
 //! | `model` | coordinates, elastic elements and creep wheelsets as data; assembly of A, B, C, D, E (eq. 2, 6–8) and the state matrix | now |
 //! | `vehicle` | the paper's bogie vehicle (eq. 1, Fig. 4b): full vehicle, roller rig (clamped or pinned body), bogie, wheelset | now |
 //! | `hqr` | fast eigenvalues of small dense matrices (balance, Hessenberg, Francis QR) and inverse iteration | now |
+//! | `lanes` (private) | the `hqr` steps on eight matrices at once, in lockstep on vector lanes: the root locus' and the critical-speed scan's batches of eight speeds | now |
 //! | `file` | the TOML vehicle file (SI keys, `fixtures/vehicles/README.md`), `--set` overrides, validated | now |
 //! | `modal` | eigenvalues and eigenvectors of the state matrix (faer): frequency, damping ratio, mode shape, rigid-body zero modes | now |
 //! | `locus` | root locus over speed (parallel), modes tracked by eigenvalue and eigenvector continuity | now |
@@ -116,3 +117,23 @@ pub use locus::{RootLocus, root_locus, speed_range};
 pub use modal::{Eigensolver, Mode, ModeKind, modes};
 pub use model::{Assembled, Coordinate, CreepWheelset, Element, LinearModel};
 pub use vehicle::{BodyConstraint, Configuration, VehicleParameters};
+
+/// The paper's vehicle (`fixtures/vehicles/iwnicki-roller-rig.toml`) in a configuration
+/// (`roller-rig`, `full-vehicle`, `bogie`, `wheelset`), assembled: the unit tests' common case.
+#[cfg(test)]
+pub(crate) fn paper_vehicle(configuration: &str) -> Assembled {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
+    ))
+    .expect("rig fixture")
+    .replace(
+        "configuration = \"roller-rig\"",
+        &format!("configuration = \"{configuration}\""),
+    );
+    file::parse(&text, &[])
+        .expect("valid file")
+        .model()
+        .expect("model")
+        .assemble()
+}

@@ -507,24 +507,7 @@ impl<'a> Tracker<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::file;
-
-    fn model(configuration: &str) -> Assembled {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
-        ))
-        .expect("rig fixture")
-        .replace(
-            "configuration = \"roller-rig\"",
-            &format!("configuration = \"{configuration}\""),
-        );
-        file::parse(&text, &[])
-            .expect("valid file")
-            .model()
-            .expect("model")
-            .assemble()
-    }
+    use crate::paper_vehicle as model;
 
     fn on_threads(threads: usize, model: &Assembled, speeds: &[f64]) -> RootLocus {
         rayon::ThreadPoolBuilder::new()

@@ -352,7 +352,6 @@ pub fn modes(model: &Assembled, speed: f64) -> Result<Vec<Mode>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::file;
 
     /// Inverse iteration at an eigenvalue from the QR iteration: the residual is rounding of
     /// ‖S‖ (up to 1e5 here at low speed, where B/V is large).
@@ -362,16 +361,7 @@ mod tests {
 
     #[test]
     fn second_order_eigenvectors_are_the_state_eigenvectors() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../fixtures/vehicles/iwnicki-roller-rig.toml"
-        ))
-        .expect("rig fixture");
-        let model = file::parse(&text, &[])
-            .expect("rig")
-            .model()
-            .expect("model")
-            .assemble();
+        let model = crate::paper_vehicle("roller-rig");
         let n = 2 * model.dof();
         for speed in [0.5, 10.0, 38.0, 90.0] {
             let mut s = Vec::new();
