@@ -1056,6 +1056,15 @@ mod tests {
         }
     }
 
+    /// EN 15302's unequal radii: 920 mm left, 918 mm right.
+    fn unequal_radii(w: &WheelProfile, r: &RailProfile) -> WheelsetTrack {
+        WheelsetTrack::new(&WheelsetTrackSpec {
+            right_radius: 0.459,
+            ..spec(w, r)
+        })
+        .expect("valid track")
+    }
+
     fn track(w: &WheelProfile, r: &RailProfile) -> WheelsetTrack {
         WheelsetTrack::new(&spec(w, r)).expect("valid track")
     }
@@ -1264,12 +1273,7 @@ mod tests {
     fn unequal_sides_are_not_mirrored() {
         let w = s1002_wheel().unwrap();
         let r = rail_head(RailHead::R60E1, Inclination::OneIn(40.0)).unwrap();
-        let t = WheelsetTrack::new(&WheelsetTrackSpec {
-            right_radius: 0.459,
-            ..spec(&w, &r)
-        })
-        .unwrap()
-        .with_roll_model(RollModel::Neglected);
+        let t = unequal_radii(&w, &r).with_roll_model(RollModel::Neglected);
         assert!(!t.is_symmetric());
         let sweep = t.sweep(-0.009, 0.009, 181).unwrap();
         for p in &sweep {
@@ -1287,11 +1291,7 @@ mod tests {
     fn unequal_radii_shift_the_centre() {
         let w = s1002_wheel().unwrap();
         let r = rail_head(RailHead::R60E1, Inclination::OneIn(40.0)).unwrap();
-        let t = WheelsetTrack::new(&WheelsetTrackSpec {
-            right_radius: 0.459,
-            ..spec(&w, &r)
-        })
-        .unwrap();
+        let t = unequal_radii(&w, &r);
         let p = t.contact_at(0.0, 0.0).unwrap();
         assert!(p.delta_r > 1.0e-3 && p.delta_r < 2.0e-3, "{}", p.delta_r);
         let table =

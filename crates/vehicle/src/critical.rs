@@ -9,8 +9,8 @@
 //!
 //! g needs eigenvalues only ([`crate::hqr`]); the scan's speeds are independent and solved eight
 //! at a time, the QR iteration in lockstep on vector lanes, the batches in parallel (rayon); the
-//! brackets' refinements, one speed after the other, also run in parallel. The one eigenvector, of the mode at the
-//! critical speed, comes from inverse iteration on the second-order form.
+//! brackets' refinements, one speed after the other, also run in parallel. The one eigenvector,
+//! of the mode at the critical speed, comes from inverse iteration on the second-order form.
 
 use crate::error::{Result, VehicleError};
 use crate::lanes::{LANES, SpeedBatches};

@@ -31,8 +31,8 @@
 //! at a multiple of eight speeds. A chunk also solves the eight speeds before its first one; the
 //! eigenvalues there are the previous chunk's, to the bit (an eigenvalue is a function of its
 //! batch of eight speeds, `speeds[8j..8j + 8]`, whichever chunk solves it), and matching the
-//! branches over the last four of them — the
-//! history its predictions go on from — stitches the chunk to the previous one. The result is
+//! branches over the last four of them — the history its predictions go on from — stitches the
+//! chunk to the previous one. The result is
 //! the single sweep's wherever the tracking is unambiguous; eigenvalues closer than 1e-6
 //! (relative), matched without eigenvectors, may take each other's branches.
 
@@ -95,19 +95,15 @@ pub fn root_locus(model: &Assembled, speeds: &[f64]) -> Result<RootLocus> {
     }
     let count = speeds.len();
     let chunks = rayon::current_num_threads().min(count / MIN_CHUNK).max(1);
-    // Chunks begin on batch boundaries, so that no batch is solved twice.
-    let bounds: Vec<(usize, usize)> = (0..chunks)
-        .map(|c| {
-            let edge = |c: usize| {
-                if c == chunks {
-                    count
-                } else {
-                    c * count / chunks / LANES * LANES
-                }
-            };
-            (edge(c), edge(c + 1))
-        })
-        .collect();
+    // Chunks begin on batch boundaries: no batch straddles two chunks.
+    let edge = |c: usize| {
+        if c == chunks {
+            count
+        } else {
+            c * count / chunks / LANES * LANES
+        }
+    };
+    let bounds: Vec<(usize, usize)> = (0..chunks).map(|c| (edge(c), edge(c + 1))).collect();
     let parts: Vec<Chunk> = bounds
         .par_iter()
         .map(|&(start, end)| solve_chunk(model, speeds, start, end))
