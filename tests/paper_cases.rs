@@ -4,8 +4,8 @@
 //! A case passes when it is `ok` (within its stated tolerance of the paper) or `differs from
 //! paper` (a recorded misprint or inconsistency whose value still meets an independent check).
 
-use raildyn::validation::{self, Status};
 use raildyn_tests::cases_dir;
+use raildyn_validation::{self as validation, Status};
 
 fn failures(rows: &[validation::Row]) -> Vec<String> {
     rows.iter()

@@ -1,8 +1,13 @@
 //! The workspace's conventions, checked so that `cargo test` alone guards them.
 //!
-//! - The dependency direction: `contact`, `scaling`, `doe-rsm`, `criteria` are leaves;
-//!   `vehicle` may use `contact`; the facade `raildyn` uses all; `xtask` and `tests` only the
-//!   facade.
+//! - The dependency direction: the physics crates `contact`, `scaling`, `doe-rsm`, `criteria`
+//!   are leaves; `vehicle` may use `contact`; every crate may use `io`, the one CSV reading path
+//!   (no physics, no raildyn dependency of its own); the facade `raildyn` re-exports the
+//!   physics crates and `io`; `validation` (the paper cases) and `cli` (the command line) use
+//!   the physics crates or the facade; `xtask` and `tests` use the facade and `validation`;
+//!   nothing depends on `cli`.
+//! - The facade holds no logic: its only source file is docs, `pub use` lines and a prelude of
+//!   `pub use` lines.
 //! - Every member inherits the workspace lints (`[lints] workspace = true`) and takes every
 //!   dependency from `[workspace.dependencies]` (one version of each, in the root manifest).
 //! - Every Rust source file opens with a `//!` header.
@@ -12,35 +17,49 @@ use raildyn_tests::workspace_root;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Our packages and the raildyn packages each may depend on.
+/// The physics crates.
+const PHYSICS: &[&str] = &[
+    "raildyn-contact",
+    "raildyn-vehicle",
+    "raildyn-scaling",
+    "raildyn-doe-rsm",
+    "raildyn-criteria",
+];
+
+/// The foundation crate every package may depend on: CSV tables and number formatting.
+const FOUNDATION: &str = "raildyn-io";
+
+/// The packages that compose the physics crates: they may depend on any of them, or on the
+/// facade.
+const COMPOSERS: &[&str] = &["raildyn-validation", "raildyn-cli"];
+
+/// Our packages and the raildyn packages each may depend on, besides [`FOUNDATION`] (and, for
+/// [`COMPOSERS`], the physics crates and the facade).
 const ALLOWED: &[(&str, &[&str])] = &[
+    ("raildyn-io", &[]),
     ("raildyn-contact", &[]),
     ("raildyn-scaling", &[]),
     ("raildyn-doe-rsm", &[]),
     ("raildyn-criteria", &[]),
     ("raildyn-vehicle", &["raildyn-contact"]),
-    (
-        "raildyn",
-        &[
-            "raildyn-contact",
-            "raildyn-vehicle",
-            "raildyn-scaling",
-            "raildyn-doe-rsm",
-            "raildyn-criteria",
-        ],
-    ),
-    ("xtask", &["raildyn"]),
-    ("raildyn-tests", &["raildyn"]),
+    ("raildyn", PHYSICS),
+    ("raildyn-validation", &[]),
+    ("raildyn-cli", &[]),
+    ("xtask", &["raildyn", "raildyn-validation"]),
+    ("raildyn-tests", &["raildyn", "raildyn-validation"]),
 ];
 
 /// Folder → package name, for the fixed shape of the workspace.
 const MEMBERS: &[(&str, &str)] = &[
+    ("crates/cli", "raildyn-cli"),
     ("crates/contact", "raildyn-contact"),
-    ("crates/vehicle", "raildyn-vehicle"),
-    ("crates/scaling", "raildyn-scaling"),
-    ("crates/doe-rsm", "raildyn-doe-rsm"),
     ("crates/criteria", "raildyn-criteria"),
+    ("crates/doe-rsm", "raildyn-doe-rsm"),
+    ("crates/io", "raildyn-io"),
     ("crates/raildyn", "raildyn"),
+    ("crates/scaling", "raildyn-scaling"),
+    ("crates/validation", "raildyn-validation"),
+    ("crates/vehicle", "raildyn-vehicle"),
     ("xtask", "xtask"),
     ("tests", "raildyn-tests"),
 ];
@@ -114,7 +133,9 @@ fn dependency_edges_are_the_allowed_ones() {
         for (section, deps) in dependency_tables(&m) {
             for dep in deps.keys() {
                 let ours = dep == "raildyn" || dep.starts_with("raildyn-");
-                if ours && !allowed.contains(&dep.as_str()) {
+                let composed = COMPOSERS.contains(&name.as_str())
+                    && (dep == "raildyn" || PHYSICS.contains(&dep.as_str()));
+                if ours && dep != FOUNDATION && !composed && !allowed.contains(&dep.as_str()) {
                     violations.push(format!("{} ({}): {section} {dep}", name, dir.display()));
                 }
             }
@@ -125,6 +146,53 @@ fn dependency_edges_are_the_allowed_ones() {
         "forbidden edges:\n{}",
         violations.join("\n")
     );
+}
+
+#[test]
+fn nothing_depends_on_the_command_line() {
+    for (dir, m) in members() {
+        for (section, deps) in dependency_tables(&m) {
+            assert!(
+                !deps.contains_key("raildyn-cli"),
+                "{} depends on raildyn-cli ({section})",
+                dir.display()
+            );
+        }
+    }
+}
+
+/// The facade is ripgrep's `grep`: one `lib.rs` of docs, `pub use` lines and a prelude.
+#[test]
+fn the_facade_holds_no_logic() {
+    let src = workspace_root().join("crates/raildyn/src");
+    let files: Vec<String> = std::fs::read_dir(&src)
+        .expect("crates/raildyn/src is readable")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(files, ["lib.rs"], "the facade has one source file");
+    let text = std::fs::read_to_string(src.join("lib.rs")).expect("lib.rs is readable");
+    let mut in_use = false;
+    let logic: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| {
+            // A `pub use` may span lines until its `;`.
+            let continued = in_use;
+            if l.starts_with("pub use ") || continued {
+                in_use = !l.ends_with(';');
+                return false;
+            }
+            !(l.is_empty() || l.starts_with("//") || *l == "pub mod prelude {" || *l == "}")
+        })
+        .collect();
+    assert!(
+        logic.is_empty(),
+        "the facade holds more than re-exports: {logic:?}"
+    );
+    for krate in ["contact", "vehicle", "scaling", "doe_rsm", "criteria", "io"] {
+        let line = format!("pub use raildyn_{krate} as {krate};");
+        assert!(text.contains(&line), "the facade lacks `{line}`");
+    }
 }
 
 #[test]

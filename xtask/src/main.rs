@@ -7,13 +7,37 @@
 
 mod bench;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage:
-  cargo xtask validate [--only GROUP|CRATE] [--json FILE]
-  cargo xtask bench [--only PREFIX] [--json FILE]";
+/// raildyn's task runner.
+#[derive(Parser)]
+#[command(name = "cargo xtask", about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Reproduce the papers' tables: every case of `fixtures/cases/` (exit 1 on a FAIL).
+    Validate(Options),
+    /// Time the named kernels in a release build (median of 21 samples).
+    Bench(Options),
+}
+
+/// Options shared by the tasks.
+#[derive(clap::Args, Default)]
+struct Options {
+    /// Only this paper group or crate (validate), or kernels with this name prefix (bench).
+    #[arg(long, value_name = "GROUP|CRATE|PREFIX")]
+    only: Option<String>,
+    /// Also write the rows or timings as JSON to FILE.
+    #[arg(long, value_name = "FILE")]
+    json: Option<PathBuf>,
+}
 
 /// The workspace root: xtask's manifest folder is `<root>/xtask`.
 fn workspace_root() -> PathBuf {
@@ -22,40 +46,16 @@ fn workspace_root() -> PathBuf {
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf)
 }
 
-/// Options shared by the subcommands.
-#[derive(Default)]
-struct Options {
-    only: Option<String>,
-    json: Option<PathBuf>,
-}
-
-fn parse_options(args: &[String]) -> Result<Options> {
-    let mut options = Options::default();
-    let mut it = args.iter();
-    while let Some(arg) = it.next() {
-        match arg.as_str() {
-            "--only" => {
-                options.only = Some(it.next().context("--only needs a value")?.clone());
-            }
-            "--json" => {
-                options.json = Some(PathBuf::from(it.next().context("--json needs a FILE")?));
-            }
-            other => bail!("unknown option '{other}'\n{USAGE}"),
-        }
-    }
-    Ok(options)
-}
-
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.first().map(String::as_str) {
-        Some("validate") => parse_options(&args[1..]).and_then(|o| validate(&o)),
-        Some("bench") => parse_options(&args[1..]).and_then(|o| bench::run(&o, &args[1..])),
-        Some("-h" | "--help") | None => {
-            println!("{USAGE}");
-            Ok(true)
+    // Usage errors exit with 2, `--help` with 0 (clap's convention).
+    let cli = Cli::parse();
+    let result = match &cli.task {
+        Task::Validate(options) => validate(options),
+        Task::Bench(options) => {
+            // The arguments after `bench`, passed on to a release re-run.
+            let raw: Vec<String> = std::env::args().skip(2).collect();
+            bench::run(options, &raw)
         }
-        Some(other) => Err(anyhow::anyhow!("unknown task '{other}'\n{USAGE}")),
     };
     match result {
         Ok(true) => ExitCode::SUCCESS,
@@ -70,13 +70,13 @@ fn main() -> ExitCode {
 /// Print the paper cases as a table; `Ok(false)` when any case is `FAIL`.
 fn validate(options: &Options) -> Result<bool> {
     let dir = workspace_root().join("fixtures").join("cases");
-    let rows = raildyn::validation::run(&dir, options.only.as_deref())?;
-    print!("{}", raildyn::validation::render_table(&rows));
+    let rows = raildyn_validation::run(&dir, options.only.as_deref())?;
+    print!("{}", raildyn_validation::render_table(&rows));
     if let Some(path) = &options.json {
         std::fs::write(path, serde_json::to_string_pretty(&rows)? + "\n")
             .with_context(|| format!("cannot write {}", path.display()))?;
         println!("rows written to {}", path.display());
     }
-    let (_, _, fail) = raildyn::validation::tally(&rows);
+    let (_, _, fail) = raildyn_validation::tally(&rows);
     Ok(fail == 0)
 }

@@ -38,6 +38,7 @@
 
 use crate::error::{ContactError, Result};
 use crate::geometry::GeometryPoint;
+use raildyn_io::NumericTable;
 use std::f64::consts::PI;
 
 /// Gauss–Legendre nodes of the EN 15302 period integral. The integrand in θ is smooth except at
@@ -183,51 +184,43 @@ impl DeltaRTable {
         Ok(table)
     }
 
-    /// Reads a CSV with the header `y_mm,delta_r_mm` (millimetres), converting to metres.
+    /// Reads a table with the columns `y_mm` and `delta_r_mm` (millimetres; other columns are
+    /// ignored), converting to metres.
     ///
     /// # Errors
-    /// [`ContactError::UnreadableLine`] for a wrong header or a line that is not two numbers;
-    /// then as [`DeltaRTable::new`].
+    /// [`ContactError::Table`] for a missing column; then as [`DeltaRTable::new`].
+    pub fn from_table_mm(table: &NumericTable) -> Result<Self> {
+        let to_m = |name: &str| -> Result<Vec<f64>> {
+            Ok(table.column(name)?.iter().map(|v| v * 1e-3).collect())
+        };
+        Self::new(to_m("y_mm")?, to_m("delta_r_mm")?)
+    }
+
+    /// Reads CSV text with the columns `y_mm,delta_r_mm` (millimetres) through `raildyn-io`'s
+    /// one CSV path; `file` names the text in errors.
+    ///
+    /// # Errors
+    /// [`ContactError::Table`] for unreadable CSV (naming file, line, column and value) or a
+    /// missing column; then as [`DeltaRTable::new`].
     ///
     /// # Examples
     /// ```
     /// use raildyn_contact::conicity::DeltaRTable;
     ///
-    /// let t = DeltaRTable::from_csv_mm("y_mm,delta_r_mm\n-1,-0.1\n0,0\n1,0.1\n")?;
+    /// let t = DeltaRTable::from_csv_mm("y_mm,delta_r_mm\n-1,-0.1\n0,0\n1,0.1\n", "rdf.csv")?;
     /// assert!((t.delta_r_at(0.5e-3).unwrap() - 0.05e-3).abs() < 1e-15);
     /// # Ok::<(), raildyn_contact::ContactError>(())
     /// ```
-    pub fn from_csv_mm(text: &str) -> Result<Self> {
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| !l.trim().is_empty());
-        let header_ok = lines.next().is_some_and(|(_, h)| {
-            h.split(',').map(str::trim).collect::<Vec<_>>() == ["y_mm", "delta_r_mm"]
-        });
-        if !header_ok {
-            return Err(ContactError::UnreadableLine {
-                line: 1,
-                expected: "the header `y_mm,delta_r_mm`",
-            });
-        }
-        let (mut y, mut d) = (Vec::new(), Vec::new());
-        for (number, line) in lines {
-            let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-            let parsed = match fields.as_slice() {
-                [a, b] => a.parse::<f64>().ok().zip(b.parse::<f64>().ok()),
-                _ => None,
-            };
-            let Some((a, b)) = parsed else {
-                return Err(ContactError::UnreadableLine {
-                    line: number + 1,
-                    expected: "two numbers `y_mm,delta_r_mm`",
-                });
-            };
-            y.push(a * 1e-3);
-            d.push(b * 1e-3);
-        }
-        Self::new(y, d)
+    pub fn from_csv_mm(text: &str, file: &str) -> Result<Self> {
+        Self::from_table_mm(&NumericTable::from_text(text, file)?)
+    }
+
+    /// Reads the CSV file at `path` as [`DeltaRTable::from_csv_mm`] does.
+    ///
+    /// # Errors
+    /// As [`DeltaRTable::from_csv_mm`], and [`ContactError::Table`] if the file cannot be read.
+    pub fn read_csv_mm(path: &std::path::Path) -> Result<Self> {
+        Self::from_table_mm(&NumericTable::from_path(path)?)
     }
 
     /// Displacements y [m].
@@ -586,6 +579,7 @@ fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use raildyn_io::IoError;
 
     /// The cone identity holds to the roundings of a few hundred terms.
     const CONE_IDENTITY: f64 = 1e-12;
@@ -676,15 +670,20 @@ mod tests {
             Err(ContactError::NoCentre { .. })
         ));
         assert!(matches!(
-            DeltaRTable::from_csv_mm("y,d\n0,0\n"),
-            Err(ContactError::UnreadableLine { line: 1, .. })
+            DeltaRTable::from_csv_mm("y,d\n0,0\n", "t.csv"),
+            Err(ContactError::Table(IoError::MissingColumn { .. }))
         ));
+        let e = DeltaRTable::from_csv_mm("y_mm,delta_r_mm\n0,0\n1,x\n2,0\n", "t.csv").unwrap_err();
+        assert!(
+            matches!(e, ContactError::Table(IoError::NotANumber { line: 3, .. })),
+            "{e}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "t.csv: line 3, column delta_r_mm: 'x' is not a number"
+        );
         assert!(matches!(
-            DeltaRTable::from_csv_mm("y_mm,delta_r_mm\n0,0\n1,x\n2,0\n"),
-            Err(ContactError::UnreadableLine { line: 3, .. })
-        ));
-        assert!(matches!(
-            DeltaRTable::from_csv_mm("y_mm,delta_r_mm\n0,0\n1,nan\n2,0\n"),
+            DeltaRTable::from_csv_mm("y_mm,delta_r_mm\n0,0\n1,nan\n2,0\n", "t.csv"),
             Err(ContactError::InvalidGeometry { .. })
         ));
     }

@@ -6,7 +6,7 @@ use thiserror::Error;
 ///
 /// Each variant names the parameter, carries the offending value and states the allowed range.
 /// Inputs are checked once, at construction; nothing is clamped.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ContactError {
     /// Young's modulus E was zero, negative or not finite.
@@ -65,7 +65,12 @@ pub enum ContactError {
         value: f64,
     },
 
-    /// A line of a profile or Δr table file could not be read as numbers.
+    /// A CSV table (a Δr table, a fixture) could not be read: the error names the file, the
+    /// line, the column and the value.
+    #[error(transparent)]
+    Table(#[from] raildyn_io::IoError),
+
+    /// A line of a profile file could not be read as numbers.
     #[error("line {line}: expected {expected}")]
     UnreadableLine {
         /// The 1-based line number.

@@ -373,35 +373,39 @@ mod tests {
     /// cos θ = |B − A|/(A + B), against the exact columns (4 decimals) and the classic table (1 %).
     #[test]
     fn hertz_m_n_table() {
-        let text = include_str!("../../../fixtures/contact/hertz_mn_table.csv");
+        let table = raildyn_io::NumericTable::from_text(
+            include_str!("../../../fixtures/contact/hertz_mn_table.csv"),
+            "fixtures/contact/hertz_mn_table.csv",
+        )
+        .expect("the fixture reads");
+        let col = |name: &str| table.column(name).expect("fixture column");
+        let (thetas, m_classic, n_classic) =
+            (col("theta_deg"), col("m_tabulated"), col("n_tabulated"));
+        let (m_exact, n_exact) = (col("m_exact"), col("n_exact"));
         let pair = contact_steel();
         let load = 1e4;
         let mut rows = 0;
-        for line in text.lines().skip(1) {
-            let v: Vec<f64> = line
-                .split(',')
-                .map(|x| x.trim().parse().expect("number"))
-                .collect();
-            let theta = v[0].to_radians();
+        for k in 0..table.rows() {
+            let theta = thetas[k].to_radians();
             // A + B = 2, B − A = 2 cos θ.
             let (a_sum, b_sum) = (1.0 - theta.cos(), 1.0 + theta.cos());
             let p = hertz(load, a_sum, b_sum, &pair).unwrap();
             let c = (3.0 * load / (4.0 * pair.contact_modulus() * 2.0)).cbrt();
             let (m, n) = (p.semi_axis_rolling() / c, p.semi_axis_lateral() / c);
             assert!(
-                (m - v[3]).abs() <= TABLE_4_DECIMALS * 1.0001,
+                (m - m_exact[k]).abs() <= TABLE_4_DECIMALS * 1.0001,
                 "θ {}: m {m} vs {}",
-                v[0],
-                v[3]
+                thetas[k],
+                m_exact[k]
             );
             assert!(
-                (n - v[4]).abs() <= TABLE_4_DECIMALS * 1.0001,
+                (n - n_exact[k]).abs() <= TABLE_4_DECIMALS * 1.0001,
                 "θ {}: n {n} vs {}",
-                v[0],
-                v[4]
+                thetas[k],
+                n_exact[k]
             );
-            assert_rel(m, v[1], CLASSIC_TABLE, "classic m");
-            assert_rel(n, v[2], CLASSIC_TABLE, "classic n");
+            assert_rel(m, m_classic[k], CLASSIC_TABLE, "classic m");
+            assert_rel(n, n_classic[k], CLASSIC_TABLE, "classic n");
             rows += 1;
         }
         assert_eq!(rows, 23);

@@ -292,14 +292,19 @@ mod tests {
     const AT_NODES: f64 = 1e-13;
 
     fn fixture() -> Vec<(String, f64, f64, [f64; 4])> {
-        include_str!("../../../fixtures/contact/kalker_linear_coefficients.csv")
-            .lines()
-            .skip(1)
-            .map(|line| {
-                let f: Vec<&str> = line.split(',').collect();
-                let n = |i: usize| f[i].parse::<f64>().expect("number");
-                (f[0].to_owned(), n(1), n(2), [n(3), n(4), n(5), n(6)])
-            })
+        let table = raildyn_io::TableReader::new()
+            .text_column("g_ratio_kind")
+            .read_text(
+                include_str!("../../../fixtures/contact/kalker_linear_coefficients.csv"),
+                "fixtures/contact/kalker_linear_coefficients.csv",
+            )
+            .expect("the fixture reads");
+        let col = |name: &str| table.column(name).expect("fixture column");
+        let kind = table.text("g_ratio_kind").expect("fixture column");
+        let (g, nu) = (col("g"), col("nu"));
+        let c = [col("C11"), col("C22"), col("C23"), col("C33")];
+        (0..table.rows())
+            .map(|k| (kind[k].clone(), g[k], nu[k], c.map(|column| column[k])))
             .collect()
     }
 

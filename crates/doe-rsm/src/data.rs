@@ -1,10 +1,12 @@
 //! A table of runs read from CSV: a header of column names, then one numeric row per run.
 //!
-//! The format is plain comma-separated values without quoting (the files `raildyn doe --csv`
-//! writes and simulation post-processors produce); blank lines and lines starting with `#` are
-//! skipped. Columns are looked up by name, so a file may carry more columns than a model uses.
+//! Read through `raildyn-io`, raildyn's one CSV path: quoted fields, a UTF-8 BOM, CRLF, `#`
+//! comment lines and blank lines are read; a cell that is not a number is an error naming the
+//! file, the line, the column and the value. Columns are looked up by name, so a file may carry
+//! more columns than a model uses.
 
 use crate::error::{DoeRsmError, Result};
+use raildyn_io::NumericTable;
 
 /// Numeric columns by name.
 #[derive(Debug, Clone, PartialEq)]
@@ -14,63 +16,37 @@ pub struct DataTable {
 }
 
 impl DataTable {
-    /// Reads CSV text.
+    /// The numeric columns of a table read by `raildyn-io`.
+    #[must_use]
+    pub fn from_table(table: NumericTable) -> Self {
+        let (names, columns) = table.into_numeric_columns();
+        Self { names, columns }
+    }
+
+    /// Reads CSV text; `file` names it in errors.
     ///
     /// # Errors
-    /// [`DoeRsmError::Empty`] without a header; [`DoeRsmError::DuplicateName`] for a repeated
-    /// column; [`DoeRsmError::DimensionMismatch`] for a row of the wrong length;
-    /// [`DoeRsmError::InvalidNumber`] for a cell that is not a number (NaN is read and rejected
-    /// later, by the fit, naming the run).
+    /// [`DoeRsmError::Table`] for an empty, repeated or missing header name, a row of the wrong
+    /// length or a cell that is not a number (NaN is read and rejected later, by the fit, naming
+    /// the run).
     ///
     /// # Examples
     /// ```
     /// use raildyn_doe_rsm::DataTable;
-    /// let t = DataTable::from_csv_str("x1,y\n-1,2.5\n1,3.5\n")?;
+    /// let t = DataTable::from_csv_str("x1,y\n-1,2.5\n1,3.5\n", "runs.csv")?;
     /// assert_eq!(t.column("y")?, &[2.5, 3.5]);
     /// # Ok::<(), raildyn_doe_rsm::DoeRsmError>(())
     /// ```
-    pub fn from_csv_str(text: &str) -> Result<Self> {
-        let mut lines = text
-            .lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty() && !l.starts_with('#'));
-        let header = lines.next().ok_or(DoeRsmError::Empty {
-            what: "CSV data (no header line)",
-        })?;
-        let names: Vec<String> = header.split(',').map(|s| s.trim().to_owned()).collect();
-        for (i, n) in names.iter().enumerate() {
-            if n.is_empty() {
-                return Err(DoeRsmError::Empty {
-                    what: "CSV column name",
-                });
-            }
-            if names[..i].contains(n) {
-                return Err(DoeRsmError::DuplicateName {
-                    what: "column",
-                    name: n.clone(),
-                });
-            }
-        }
-        let mut columns = vec![Vec::new(); names.len()];
-        for (r, line) in lines.enumerate() {
-            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-            if cells.len() != names.len() {
-                return Err(DoeRsmError::DimensionMismatch {
-                    what: "CSV row (one cell per header column)",
-                    expected: names.len(),
-                    got: cells.len(),
-                });
-            }
-            for (c, cell) in cells.into_iter().enumerate() {
-                let v: f64 = cell.parse().map_err(|_| DoeRsmError::InvalidNumber {
-                    column: names[c].clone(),
-                    row: r + 1,
-                    text: cell.to_owned(),
-                })?;
-                columns[c].push(v);
-            }
-        }
-        Ok(Self { names, columns })
+    pub fn from_csv_str(text: &str, file: &str) -> Result<Self> {
+        Ok(Self::from_table(NumericTable::from_text(text, file)?))
+    }
+
+    /// Reads the CSV file at `path`.
+    ///
+    /// # Errors
+    /// As [`DataTable::from_csv_str`], and [`DoeRsmError::Table`] if the file cannot be read.
+    pub fn read_csv(path: &std::path::Path) -> Result<Self> {
+        Ok(Self::from_table(NumericTable::from_path(path)?))
     }
 
     /// The column names, in file order.
@@ -113,22 +89,25 @@ impl DataTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use raildyn_io::IoError;
 
     #[test]
     fn bad_csv_is_a_typed_error() {
+        let read = |text| DataTable::from_csv_str(text, "t.csv");
         assert!(matches!(
-            DataTable::from_csv_str("a,a\n1,2\n"),
-            Err(DoeRsmError::DuplicateName { .. })
+            read("a,a\n1,2\n"),
+            Err(DoeRsmError::Table(IoError::DuplicateName { .. }))
         ));
         assert!(matches!(
-            DataTable::from_csv_str("a,b\n1\n"),
-            Err(DoeRsmError::DimensionMismatch { .. })
+            read("a,b\n1\n"),
+            Err(DoeRsmError::Table(IoError::RowLength { .. }))
         ));
-        assert!(matches!(
-            DataTable::from_csv_str("a,b\n1,x\n"),
-            Err(DoeRsmError::InvalidNumber { row: 1, .. })
-        ));
-        let t = DataTable::from_csv_str("# comment\na,b\n\n1,NaN\n").unwrap();
+        let e = read("a,b\n1,x\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.csv: line 2, column b: 'x' is not a number"
+        );
+        let t = read("# comment\na,b\n\n1,NaN\n").unwrap();
         assert!(matches!(t.column("c"), Err(DoeRsmError::MissingColumn(_))));
         assert!(t.column("b").unwrap()[0].is_nan());
     }

@@ -92,16 +92,10 @@ pub enum DoeRsmError {
     #[error("missing column '{0}'")]
     MissingColumn(String),
 
-    /// A data cell could not be read as a number.
-    #[error("column '{column}', data row {row}: '{text}' is not a number")]
-    InvalidNumber {
-        /// The column's name.
-        column: String,
-        /// Data row, 1-based (the header is row 0).
-        row: usize,
-        /// The cell's text.
-        text: String,
-    },
+    /// A CSV data file could not be read: the error names the file, the line, the column and
+    /// the value.
+    #[error(transparent)]
+    Table(#[from] raildyn_io::IoError),
 
     /// A data row or vector had the wrong length.
     #[error("{what} must have {expected} entries, got {got}")]

@@ -1,38 +1,48 @@
 //! raildyn: railway vehicle dynamics — hunting stability, roller-rig similarity, derailment risk.
 //!
-//! This facade re-exports the focused crates so that a user depends on one crate, and holds the
-//! paper-case machinery ([`validation`]) that composes them. Physics lives in the crates:
+//! This facade re-exports the focused crates so that a user depends on one crate. It holds no
+//! logic: the physics lives in the crates, the paper cases in `raildyn-validation` and the
+//! command line in `raildyn-cli`.
 //!
 //! | module | crate | owns |
 //! | --- | --- | --- |
-//! | [`contact`] | `raildyn-contact` | wheel–rail contact: materials, Nadal's limit, later Hertz, Kalker, profiles, conicity |
-//! | [`vehicle`] | `raildyn-vehicle` | Wickens' linear lateral model, eigenvalue stability, critical speed |
+//! | [`contact`] | `raildyn-contact` | wheel–rail contact: materials, Hertz, Kalker, profiles, contact geometry, conicity, Nadal's limit |
+//! | [`vehicle`] | `raildyn-vehicle` | Wickens' linear lateral model, eigenvalue stability, critical speed, bifurcation |
 //! | [`scaling`] | `raildyn-scaling` | dynamic similarity of scaled roller rigs (DLR/Jaschinski) |
 //! | [`doe_rsm`] | `raildyn-doe-rsm` | designs of experiments, response surfaces, significance, optimisation |
 //! | [`criteria`] | `raildyn-criteria` | EN 14363 post-processing of wheel–rail forces and limits |
+//! | [`io`] | `raildyn-io` | the one CSV reading path (numeric tables) and the number format of printed tables |
 //!
 //! # Example
 //! ```
 //! use raildyn::prelude::*;
 //!
+//! // DLR paper, Table 1: the 1:5 rig at half the density has a gauge of 287 mm.
 //! let dlr = SimilarityFactors::dlr(5.0, 0.5)?;
 //! let model_gauge = dlr.scale(Quantity::Length, 1.435, Direction::ToModel);
-//! assert!((model_gauge - 0.287).abs() < 1e-12); // DLR paper, Table 1
-//! # Ok::<(), raildyn::scaling::ScalingError>(())
+//! assert!((model_gauge - 0.287).abs() < 1e-12);
+//!
+//! // Nadal's limit (freight paper eq. 2) for a 70° flange and μ = 0.36.
+//! let limit = nadal_limit(70_f64.to_radians(), 0.36)?;
+//! assert!((limit - 1.2).abs() < 0.05);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 pub use raildyn_contact as contact;
 pub use raildyn_criteria as criteria;
 pub use raildyn_doe_rsm as doe_rsm;
+pub use raildyn_io as io;
 pub use raildyn_scaling as scaling;
 pub use raildyn_vehicle as vehicle;
 
-pub mod format;
-pub mod validation;
-
 /// The types most programs need, in one `use`.
 pub mod prelude {
+    pub use raildyn_contact::{ElasticMaterial, nadal_limit};
+    pub use raildyn_criteria::WheelId;
+    pub use raildyn_doe_rsm::DataTable;
+    pub use raildyn_io::NumericTable;
     pub use raildyn_scaling::{
         Direction, ParameterSet, Quantity, SimilarityDefect, SimilarityFactors, Strategy,
     };
+    pub use raildyn_vehicle::{SearchOptions, critical_speed};
 }

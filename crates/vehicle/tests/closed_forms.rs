@@ -183,19 +183,21 @@ fn stiffness_matrix_null_space_is_the_rigid_body_motions() {
     let e = model.stiffness_matrix();
     let n = model.dof();
     assert_eq!(n, 17);
-    let dense = nalgebra::DMatrix::from_fn(n, n, |i, j| e[(i, j)]);
-    let eig = nalgebra::SymmetricEigen::new(dense.clone());
-    let scale = eig.eigenvalues.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-    let zeros = eig
-        .eigenvalues
+    // E is symmetric: its spectrum by faer's self-adjoint (tridiagonal QR) solver, an
+    // algorithm the model does not use elsewhere.
+    let eigenvalues = e
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .expect("the symmetric eigenproblem converges");
+    let scale = eigenvalues.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let zeros = eigenvalues
         .iter()
         .filter(|x| x.abs() <= EIGEN * scale)
         .count();
     assert!(
-        eig.eigenvalues.iter().all(|x| *x >= -EIGEN * scale),
+        eigenvalues.iter().all(|x| *x >= -EIGEN * scale),
         "E is not PSD"
     );
-    assert_eq!(zeros, 2, "eigenvalues of E: {:?}", eig.eigenvalues);
+    assert_eq!(zeros, 2, "eigenvalues of E: {eigenvalues:?}");
     let names: Vec<&str> = model
         .coordinates()
         .iter()
@@ -203,8 +205,8 @@ fn stiffness_matrix_null_space_is_the_rigid_body_motions() {
         .collect();
     let (c, h) = (1.6, 0.2);
     let lateral =
-        nalgebra::DVector::from_fn(n, |i, _| if names[i].starts_with('y') { 1.0 } else { 0.0 });
-    let yaw = nalgebra::DVector::from_fn(n, |i, _| match names[i] {
+        faer::Col::<f64>::from_fn(n, |i| if names[i].starts_with('y') { 1.0 } else { 0.0 });
+    let yaw = faer::Col::<f64>::from_fn(n, |i| match names[i] {
         "y1" => c + h,
         "y2" => c - h,
         "yb" => c,
@@ -215,8 +217,8 @@ fn stiffness_matrix_null_space_is_the_rigid_body_motions() {
         _ => 0.0,
     });
     for v in [lateral, yaw] {
-        let r = &dense * &v;
-        assert!(r.amax() <= EIGEN * scale * v.amax(), "E·v = {r}");
+        let r = &e * &v;
+        assert!(r.norm_max() <= EIGEN * scale * v.norm_max(), "E·v = {r:?}");
     }
 }
 

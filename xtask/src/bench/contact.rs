@@ -54,24 +54,28 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
     Ok(vec![
         Kernel {
             name: "contact/delta-r-1000pt",
+            bytes: None,
             run: Box::new(move || {
                 black_box(translated.sweep(black_box(-0.010), 0.010, 2001).ok());
             }),
         },
         Kernel {
             name: "contact/delta-r-1000pt-asymmetric",
+            bytes: None,
             run: Box::new(move || {
                 black_box(asymmetric.sweep(black_box(-0.010), 0.010, 2001).ok());
             }),
         },
         Kernel {
             name: "contact/delta-r-1000pt-roll-solved",
+            bytes: None,
             run: Box::new(move || {
                 black_box(track.sweep(black_box(-0.010), 0.010, 2001).ok());
             }),
         },
         Kernel {
             name: "contact/conicity-curve",
+            bytes: None,
             run: Box::new(move || {
                 black_box(
                     conicity_curve(black_box(&wide), &amplitudes, ConicityMethod::En15302).ok(),

@@ -64,6 +64,7 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
     let mut workspace = Workspace::new();
     Ok(vec![Kernel {
         name: "criteria/en14363-chain-1h-8wheels",
+        bytes: None,
         run: Box::new(move || {
             black_box(assess_with(&mut workspace, black_box(&run), &settings).ok());
         }),

@@ -62,12 +62,14 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
     Ok(vec![
         Kernel {
             name: "doe-rsm/fit-quadratic-5f-1000",
+            bytes: None,
             run: Box::new(move || {
                 black_box(Regression::fit(black_box(&model), &points, &y).ok());
             }),
         },
         Kernel {
             name: "doe-rsm/stepwise-5f-1000",
+            bytes: None,
             run: Box::new(move || {
                 black_box(stepwise(black_box(&m2), &p2, &y2, StepwiseOptions::default()).ok());
             }),

@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 mod contact;
 mod criteria;
 mod doe_rsm;
+mod io;
 mod scaling;
 mod vehicle;
 
@@ -25,11 +26,14 @@ const MIN_SAMPLE: Duration = Duration::from_millis(20);
 pub(super) struct Kernel {
     /// The stable name, `crate/what`.
     pub(super) name: &'static str,
+    /// Bytes one call reads, for a throughput in MB/s (`None`: no throughput).
+    pub(super) bytes: Option<u64>,
     /// One call of the kernel; its result must go through `black_box`.
     pub(super) run: Box<dyn FnMut()>,
 }
 
-/// One row of the report and of its JSON: `{"kernel", "median_s", "runs"}`.
+/// One row of the report and of its JSON: `{"kernel", "median_s", "runs"}` (and
+/// `"megabytes_per_s"` for kernels that read bytes).
 #[derive(Serialize)]
 struct Timing {
     kernel: &'static str,
@@ -37,6 +41,9 @@ struct Timing {
     median_s: f64,
     /// Number of timed samples the median is taken over.
     runs: usize,
+    /// Throughput at the median, 10⁶ bytes per second.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    megabytes_per_s: Option<f64>,
 }
 
 /// A crate's kernels: the crate prefix of their names and the function that sets them up.
@@ -51,6 +58,7 @@ const GROUPS: &[Group] = &[
     ("contact/", contact::kernels),
     ("doe-rsm/", doe_rsm::kernels),
     ("criteria/", criteria::kernels),
+    ("io/", io::kernels),
 ];
 
 fn time(kernel: &mut Kernel) -> Timing {
@@ -76,10 +84,13 @@ fn time(kernel: &mut Kernel) -> Timing {
         })
         .collect();
     per_call.sort_by(f64::total_cmp);
+    let median_s = per_call[SAMPLES / 2];
     Timing {
         kernel: kernel.name,
-        median_s: per_call[SAMPLES / 2],
+        median_s,
         runs: SAMPLES,
+        #[allow(clippy::cast_precision_loss)]
+        megabytes_per_s: kernel.bytes.map(|b| b as f64 / median_s / 1e6),
     }
 }
 
@@ -119,7 +130,15 @@ pub(super) fn run(options: &Options, raw: &[String]) -> Result<bool> {
         let mut kernels = make()?;
         for kernel in kernels.iter_mut().filter(|k| selects(k.name)) {
             let t = time(kernel);
-            println!("{:<36}  {:>14}  {:>5}", t.kernel, human(t.median_s), t.runs);
+            let rate = t
+                .megabytes_per_s
+                .map_or_else(String::new, |r| format!("  {r:.0} MB/s"));
+            println!(
+                "{:<36}  {:>14}  {:>5}{rate}",
+                t.kernel,
+                human(t.median_s),
+                t.runs
+            );
             timings.push(t);
         }
     }

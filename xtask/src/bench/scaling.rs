@@ -20,6 +20,7 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
     Ok(vec![
         Kernel {
             name: "scaling/factors",
+            bytes: None,
             run: Box::new(move || {
                 let f = SimilarityFactors::dlr(black_box(5.0), black_box(0.5));
                 if let Ok(f) = f {
@@ -29,6 +30,7 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
         },
         Kernel {
             name: "scaling/params-1000",
+            bytes: None,
             run: Box::new(move || {
                 black_box(set.scale(black_box(&dlr), Direction::ToModel));
             }),

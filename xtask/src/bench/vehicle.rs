@@ -61,18 +61,21 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
     Ok(vec![
         Kernel {
             name: "vehicle/root-locus-rig-1000",
+            bytes: None,
             run: Box::new(move || {
                 black_box(vehicle::root_locus(black_box(&rig), &speeds).ok());
             }),
         },
         Kernel {
             name: "vehicle/root-locus-full-1000",
+            bytes: None,
             run: Box::new(move || {
                 black_box(vehicle::root_locus(black_box(&full), &full_speeds).ok());
             }),
         },
         Kernel {
             name: "vehicle/critical-speed-rig",
+            bytes: None,
             run: Box::new(move || {
                 black_box(
                     vehicle::critical_speed(black_box(&rig2), &SearchOptions::default()).ok(),

@@ -1,0 +1,14 @@
+//! The subcommands of the `raildyn` binary, one module each: parse options, call a crate, format.
+
+pub(crate) mod bifurcation;
+pub(crate) mod conicity;
+pub(crate) mod criteria;
+pub(crate) mod criteria_plot;
+pub(crate) mod doe;
+pub(crate) mod filter;
+pub(crate) mod hertz;
+pub(crate) mod kalker;
+pub(crate) mod nadal;
+pub(crate) mod rsm;
+pub(crate) mod scale;
+pub(crate) mod stability;

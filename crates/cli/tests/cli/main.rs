@@ -1,0 +1,12 @@
+//! The `raildyn` command line as scripts use it: one test binary (one link instead of six) with a
+//! module per family of commands. The option names, JSON keys and exit codes they check are a
+//! contract; bad input must name the offending option and value.
+
+mod common;
+mod contact;
+mod criteria;
+mod doe;
+mod plots;
+mod rsm;
+mod scale;
+mod stability;
