@@ -22,10 +22,12 @@ const PALETTE: [&str; 10] = [
     "#bcbd22", "#17becf",
 ];
 
-/// Space around a panel's plot area [px]: left (y ticks and label), right (the legend), top
-/// (the panel title), bottom (x ticks and label).
+/// Space around a panel's plot area [px]: left (y ticks and label), right (the legend, at
+/// least; wider for long labels), top (the panel title), bottom (x ticks and label).
 const LEFT: f64 = 72.0;
 const RIGHT: f64 = 180.0;
+/// Width of a legend character at the 12 px font, generously [px].
+const CHARACTER: f64 = 6.8;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 52.0;
 /// Height of the figure title [px].
@@ -477,10 +479,19 @@ fn draw_panel(s: &mut String, panel: &Panel<'_>, origin: (f64, f64), size: (f64,
     let xs = panel.x_range.or(xs).unwrap_or((f64::NAN, f64::NAN));
     let ys = panel.y_range.or(ys).unwrap_or((f64::NAN, f64::NAN));
     let (x_axis, y_axis) = (axis(xs.0, xs.1), axis(ys.0, ys.1));
+    // The legend's room: its swatch, gap and longest entry.
+    #[allow(clippy::cast_precision_loss)]
+    let longest = panel
+        .layers
+        .iter()
+        .map(|l| legend_text(l).chars().count())
+        .max()
+        .unwrap_or(0) as f64;
+    let right = RIGHT.max(52.0 + CHARACTER * longest);
     let frame = Frame {
         left: origin.0 + LEFT,
         top: origin.1 + TOP,
-        width: size.0 - LEFT - RIGHT,
+        width: size.0 - LEFT - right,
         height: size.1 - TOP - BOTTOM,
         x: (x_axis.from, x_axis.to),
         y: (y_axis.from, y_axis.to),
@@ -665,20 +676,17 @@ fn draw_legend(s: &mut String, frame: &Frame, layers: &[Layer<'_>]) {
                 ),
                 label.to_owned(),
             ),
-            Layer::Field { grid, .. } => {
-                let (lo, hi) = span(grid.z.iter().flatten().copied()).unwrap_or((0.0, 0.0));
-                (
-                    format!(
-                        r#"<rect x="{x}" y="{}" width="11" height="10" fill="{}"/><rect x="{}" y="{}" width="11" height="10" fill="{}"/>"#,
-                        y - 5.0,
-                        heat(0.0),
-                        x + 11.0,
-                        y - 5.0,
-                        heat(1.0)
-                    ),
-                    format!("{label} ({} … {})", significant(lo), significant(hi)),
-                )
-            }
+            Layer::Field { .. } => (
+                format!(
+                    r#"<rect x="{x}" y="{}" width="11" height="10" fill="{}"/><rect x="{}" y="{}" width="11" height="10" fill="{}"/>"#,
+                    y - 5.0,
+                    heat(0.0),
+                    x + 11.0,
+                    y - 5.0,
+                    heat(1.0)
+                ),
+                legend_text(layer),
+            ),
         };
         let _ = writeln!(
             s,
@@ -689,6 +697,17 @@ fn draw_legend(s: &mut String, frame: &Frame, layers: &[Layer<'_>]) {
         );
     }
     let _ = writeln!(s, "</g>");
+}
+
+/// A layer's legend entry: its label, and for a field the range of its values.
+fn legend_text(layer: &Layer<'_>) -> String {
+    match layer {
+        Layer::Field { label, grid, .. } if !label.is_empty() => {
+            let (lo, hi) = span(grid.z.iter().flatten().copied()).unwrap_or((0.0, 0.0));
+            format!("{label} ({} … {})", significant(lo), significant(hi))
+        }
+        other => other.label().to_owned(),
+    }
 }
 
 /// A colour from blue (t = 0) through a light middle to red (t = 1).
@@ -726,8 +745,9 @@ fn draw_field(s: &mut String, frame: &Frame, grid: &Grid, contours: usize) {
             let _ = writeln!(
                 s,
                 r#"<rect x="{x0:.2}" y="{y0:.2}" width="{:.2}" height="{:.2}" fill="{}"/>"#,
-                x1 - x0 + 0.3,
-                y1 - y0 + 0.3,
+                // Overlapping by a pixel, so that no seam shows between cells.
+                x1 - x0 + 1.0,
+                y1 - y0 + 1.0,
                 heat(t)
             );
         }

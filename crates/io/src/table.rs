@@ -368,8 +368,55 @@ fn header_names(record: &csv::ByteRecord, file: &str) -> Result<Vec<String>> {
 
 /// A cell as a number: ASCII white space trimmed, then Rust's `f64` grammar (which reads
 /// `NaN`, `inf` and exponents; correctly rounded).
+///
+/// # Formula
+/// Plain decimals of at most 19 significant digits and 22 decimals — what loggers and
+/// simulators write, `-60123.45` — take Clinger's fast path (Clinger 1990, "How to read
+/// floating point numbers accurately"): the digits as an integer m and the count of decimals k;
+/// when m ≤ 2⁵³ and k ≤ 22 both m and 10ᵏ are exact doubles, so the one correctly rounded
+/// division m / 10ᵏ is the correctly rounded value of the decimal, the same bits as `str::parse`
+/// (a property test checks it). Anything else goes to `str::parse`.
 fn parse_number(cell: &[u8]) -> Option<f64> {
-    std::str::from_utf8(cell.trim_ascii()).ok()?.parse().ok()
+    let cell = cell.trim_ascii();
+    fast_decimal(cell).or_else(|| std::str::from_utf8(cell).ok()?.parse().ok())
+}
+
+/// Exact powers of ten, 10⁰ … 10²² (every one is a double).
+const POWERS_OF_TEN: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Clinger's fast path for `[+-]digits[.digits]` (at least one digit), `None` otherwise.
+fn fast_decimal(cell: &[u8]) -> Option<f64> {
+    let (negative, digits) = match cell.first()? {
+        b'-' => (true, &cell[1..]),
+        b'+' => (false, &cell[1..]),
+        _ => (false, cell),
+    };
+    let mut mantissa: u64 = 0;
+    let (mut count, mut decimals, mut point) = (0_usize, 0_usize, false);
+    for &b in digits {
+        match b {
+            b'0'..=b'9' => {
+                // 19 digits always fit in a u64.
+                if count == 19 {
+                    return None;
+                }
+                mantissa = mantissa * 10 + u64::from(b - b'0');
+                count += 1;
+                decimals += usize::from(point);
+            }
+            b'.' if !point => point = true,
+            _ => return None,
+        }
+    }
+    if count == 0 || mantissa > 1 << 53 || decimals >= POWERS_OF_TEN.len() {
+        return None;
+    }
+    #[allow(clippy::cast_precision_loss)]
+    let value = mantissa as f64 / POWERS_OF_TEN[decimals];
+    Some(if negative { -value } else { value })
 }
 
 impl NumericTable {
@@ -591,6 +638,56 @@ mod tests {
         let (names, cols) = t.into_numeric_columns();
         assert_eq!(names, ["x", "y"]);
         assert_eq!(cols, [vec![1.0], vec![2.0]]);
+    }
+
+    /// The fast path's edge cases give `str::parse`'s bits, and what it does not take falls
+    /// back to it.
+    #[test]
+    fn fast_decimals_equal_the_standard_parser() {
+        for text in [
+            "0",
+            "-0",
+            "-0.0",
+            "+1.5",
+            "5.",
+            ".5",
+            "60123.45",
+            "9007199254740992",
+            "9007199254740993",
+            "0.1",
+            "0.3",
+            "123456789.123456789",
+            "1e5",
+            "-inf",
+            "NaN",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.0000000000000000000001",
+            "0.00000000000000000000001",
+        ] {
+            let expected: f64 = text.parse().unwrap();
+            let got = parse_number(text.as_bytes()).unwrap();
+            assert!(
+                got.to_bits() == expected.to_bits() || (got.is_nan() && expected.is_nan()),
+                "{text}: {got:e} vs {expected:e}"
+            );
+        }
+        for bad in ["", ".", "-", "+", "1.2.3", "1,5", "--1", "0x10", "1_000"] {
+            assert_eq!(parse_number(bad.as_bytes()), None, "{bad:?}");
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 512, rng_seed: proptest::test_runner::RngSeed::Fixed(11), ..ProptestConfig::default() })]
+        /// Decimals of up to 24 digits with the point anywhere, signed or not: the fast path
+        /// (where it applies) and the fallback give the bits of `str::parse`.
+        #[test]
+        fn decimals_parse_to_the_standard_bits(digits in "[0-9]{1,24}", point in 0usize..25, sign in 0usize..3) {
+            let point = point.min(digits.len());
+            let text = format!("{}{}.{}", ["", "-", "+"][sign], &digits[..point], &digits[point..]);
+            let expected: f64 = text.parse().unwrap();
+            prop_assert_eq!(parse_number(text.as_bytes()).map(f64::to_bits), Some(expected.to_bits()));
+        }
     }
 
     proptest! {

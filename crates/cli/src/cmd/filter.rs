@@ -92,9 +92,11 @@ pub(crate) fn run(args: &FilterArgs) -> Result<String> {
             continue;
         }
         let y = filter.apply(column, mode).map_err(|e| match e {
-            CriteriaError::NonFiniteSample { row, value, .. } => {
-                anyhow!("--input: column {name}, data row {row}: sample is not finite ({value})")
-            }
+            CriteriaError::NonFiniteSample { row, value, .. } => anyhow!(
+                "--input: {}: line {}, column {name} (data row {row}): sample is not finite ({value})",
+                table.file(),
+                table.line(row).unwrap_or(0)
+            ),
             other => anyhow!("--input: column {name}: {other}"),
         })?;
         columns.push(y);

@@ -413,7 +413,6 @@ fn contour_figure(
         });
     }
     let mut figure = Figure::single(panel);
-    figure.panel_width = 760.0;
     figure.panel_height = 600.0;
     figure
 }
