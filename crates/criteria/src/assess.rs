@@ -95,7 +95,7 @@ impl Limit {
     }
 
     /// A limit computed elsewhere, with the rule it comes from, e.g. Nadal's (Y/Q)lim from
-    /// `raildyn-contact` (composed in the facade, so that this crate stays a leaf).
+    /// `raildyn-contact` (composed by the command line, so that this crate stays a leaf).
     ///
     /// # Errors
     /// [`CriteriaError::NonFinite`] for NaN or infinite values.

@@ -22,7 +22,7 @@
 //!
 //! (Y/Q)lim = 0.8 applies in curves of radius R ≥ 250 m; tighter curves have a different limit in
 //! the standard, not implemented and therefore an error; a user limit (e.g. Nadal's from
-//! `raildyn-contact`, composed in the facade) can replace it. (ΣY)lim is Prud'homme's limit with
+//! `raildyn-contact`, composed by the command line) can replace it. (ΣY)lim is Prud'homme's limit with
 //! the vehicle-kind factor α. ΔQ/Q0 has no running limit in EN 14363 (freight paper §3.2); a user
 //! limit is optional.
 //!

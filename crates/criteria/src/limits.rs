@@ -4,7 +4,7 @@
 //! (Y/Q)lim = 0.8 in curves of radius R ≥ 250 m, and Prud'homme's track-shifting limit on the
 //! wheelset's lateral force ΣY. ΔQ/Q0 has no running limit in EN 14363 (freight derailment paper,
 //! §3.2), and Nadal's limit is a user-supplied alternative for Y/Q computed by `raildyn-contact`
-//! (composed in the facade, so that this crate stays a leaf).
+//! (composed by the command line, so that this crate stays a leaf).
 
 use crate::error::{CriteriaError, Result};
 

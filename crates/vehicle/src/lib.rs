@@ -84,7 +84,7 @@
 //! | `modal` | eigenvalues and eigenvectors of the state matrix (faer): frequency, damping ratio, mode shape, rigid-body zero modes | now |
 //! | `locus` | root locus over speed (parallel), modes tracked by eigenvalue and eigenvector continuity | now |
 //! | `critical` | critical speed (scan and regula falsi to 1e-6 m/s, termination as data), further crossings; Newton on the stability boundary as a second method | now |
-//! | `bifurcation` | nonlinear critical speed from λe(ŷ) (describing function), limit-cycle branches | now: λe(ŷ) is an input (the facade takes it from `raildyn-contact`) |
+//! | `bifurcation` | nonlinear critical speed from λe(ŷ) (describing function), limit-cycle branches | now: λe(ŷ) is an input (the command line takes it from `raildyn-contact`) |
 //!
 //! The crate has no dependency on another raildyn crate today; `bifurcation` will take λe(ŷ) from
 //! `raildyn-contact`, the only edge this crate is allowed.
