@@ -1,7 +1,7 @@
 //! The workspace's conventions, checked so that `cargo test` alone guards them.
 //!
-//! - The dependency direction: the physics crates `contact`, `scaling`, `doe-rsm`, `criteria`
-//!   are leaves; `vehicle` may use `contact`; every crate may use `io`, the one CSV reading path
+//! - The dependency direction: the physics crates `contact`, `scaling`, `doe-rsm`, `criteria`,
+//!   `track` are leaves; `vehicle` may use `contact`; every crate may use `io`, the one CSV reading path
 //!   (no physics, no raildyn dependency of its own); the facade `raildyn` re-exports the
 //!   physics crates and `io`; `validation` (the paper cases) and `cli` (the command line) use
 //!   the physics crates or the facade; `xtask` and `tests` use the facade and `validation`;
@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 
 /// The physics crates.
 const PHYSICS: &[&str] = &[
+    "raildyn-track",
     "raildyn-contact",
     "raildyn-vehicle",
     "raildyn-scaling",
@@ -41,6 +42,7 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("raildyn-scaling", &[]),
     ("raildyn-doe-rsm", &[]),
     ("raildyn-criteria", &[]),
+    ("raildyn-track", &[]),
     ("raildyn-vehicle", &["raildyn-contact"]),
     ("raildyn", PHYSICS),
     ("raildyn-validation", &[]),
@@ -58,6 +60,7 @@ const MEMBERS: &[(&str, &str)] = &[
     ("crates/io", "raildyn-io"),
     ("crates/raildyn", "raildyn"),
     ("crates/scaling", "raildyn-scaling"),
+    ("crates/track", "raildyn-track"),
     ("crates/validation", "raildyn-validation"),
     ("crates/vehicle", "raildyn-vehicle"),
     ("xtask", "xtask"),
@@ -189,7 +192,9 @@ fn the_facade_holds_no_logic() {
         logic.is_empty(),
         "the facade holds more than re-exports: {logic:?}"
     );
-    for krate in ["contact", "vehicle", "scaling", "doe_rsm", "criteria", "io"] {
+    for krate in [
+        "contact", "vehicle", "scaling", "doe_rsm", "criteria", "track", "io",
+    ] {
         let line = format!("pub use raildyn_{krate} as {krate};");
         assert!(text.contains(&line), "the facade lacks `{line}`");
     }

@@ -11,6 +11,7 @@
 //! | [`scaling`] | `raildyn-scaling` | dynamic similarity of scaled roller rigs (DLR/Jaschinski) |
 //! | [`doe_rsm`] | `raildyn-doe-rsm` | designs of experiments, response surfaces, significance, optimisation |
 //! | [`criteria`] | `raildyn-criteria` | EN 14363 post-processing of wheel–rail forces and limits |
+//! | [`track`] | `raildyn-track` | the track as data: curve layout, cant and their geometry queries |
 //! | [`io`] | `raildyn-io` | the one CSV reading path (numeric tables) and the number format of printed tables |
 //!
 //! # Example
@@ -33,6 +34,7 @@ pub use raildyn_criteria as criteria;
 pub use raildyn_doe_rsm as doe_rsm;
 pub use raildyn_io as io;
 pub use raildyn_scaling as scaling;
+pub use raildyn_track as track;
 pub use raildyn_vehicle as vehicle;
 
 /// The types most programs need, in one `use`.
@@ -44,5 +46,6 @@ pub mod prelude {
     pub use raildyn_scaling::{
         Direction, ParameterSet, Quantity, SimilarityDefect, SimilarityFactors, Strategy,
     };
+    pub use raildyn_track::Layout;
     pub use raildyn_vehicle::{SearchOptions, critical_speed};
 }

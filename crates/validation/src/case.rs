@@ -189,6 +189,9 @@ pub enum CaseInput {
     CriteriaSyntheticRun(super::criteria::SyntheticRunCase),
     /// `raildyn-criteria`: a processing default or a limit (the paper's settings).
     CriteriaSetting(super::criteria::SettingCase),
+    /// `raildyn-track`: a curve quantity of a layout file (cant angle, equilibrium speed, cant
+    /// deficiency, unbalanced acceleration, twist).
+    TrackCurve(super::track::CurveCase),
     /// `raildyn-vehicle`: the critical speed (or ω) of a vehicle file.
     VehicleCriticalSpeed(super::vehicle::CriticalCase),
     /// `raildyn-vehicle`: the kinematic wavenumber of a free wheelset (eigenvalues or Klingel).

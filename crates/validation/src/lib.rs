@@ -38,6 +38,7 @@ pub mod criteria;
 pub mod doe_rsm;
 mod scaling;
 mod table;
+pub mod track;
 pub mod vehicle;
 
 pub use case::{Case, CaseFile, CaseInput, Differs, FactorsSpec, Tolerance, ToleranceKind};
@@ -332,6 +333,7 @@ fn compute(input: &CaseInput) -> Result<f64, String> {
         CaseInput::CriteriaWindowMean(c) => criteria::window_mean(c),
         CaseInput::CriteriaSyntheticRun(c) => criteria::synthetic_run(c),
         CaseInput::CriteriaSetting(c) => criteria::setting(c),
+        CaseInput::TrackCurve(c) => track::curve(c),
         CaseInput::VehicleCriticalSpeed(c) => vehicle::critical_case(c),
         CaseInput::VehicleFreeWheelset(c) => vehicle::free_wheelset(c),
         CaseInput::VehicleRigidBogie(c) => vehicle::rigid_bogie(c),

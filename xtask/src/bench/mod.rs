@@ -15,6 +15,7 @@ mod criteria;
 mod doe_rsm;
 mod io;
 mod scaling;
+mod track;
 mod vehicle;
 
 /// Timed samples per kernel.
@@ -59,6 +60,7 @@ const GROUPS: &[Group] = &[
     ("doe-rsm/", doe_rsm::kernels),
     ("criteria/", criteria::kernels),
     ("io/", io::kernels),
+    ("track/", track::kernels),
 ];
 
 fn time(kernel: &mut Kernel) -> Timing {

@@ -1,0 +1,44 @@
+//! Benchmark kernel of `raildyn-track` (issue 13): geometry queries of a layout.
+//!
+//! `track/layout-query-1m`: one million queries of κ and D (`Layout::curvature_and_cant`) at
+//! pseudo-random distances along the freight paper's curve
+//! (`fixtures/track/freight-curve-r601.toml`, 5 elements over 700 m); the issue asks ≤ 20 ms.
+
+use super::Kernel;
+use anyhow::Result;
+use raildyn::track::Layout;
+use std::hint::black_box;
+
+/// Queries per call.
+const QUERIES: usize = 1_000_000;
+
+pub(super) fn kernels() -> Result<Vec<Kernel>> {
+    let path = super::super::workspace_root().join("fixtures/track/freight-curve-r601.toml");
+    let layout = Layout::read_toml(&path)?;
+    let (start, end) = layout.range();
+    // Distances from a xorshift sequence, drawn once so the kernel times the queries alone.
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    let distances: Vec<f64> = (0..QUERIES)
+        .map(|_| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            #[allow(clippy::cast_precision_loss)]
+            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            start + (end - start) * unit
+        })
+        .collect();
+    Ok(vec![Kernel {
+        name: "track/layout-query-1m",
+        bytes: None,
+        run: Box::new(move || {
+            let mut sum = 0.0;
+            for &s in &distances {
+                if let Ok((curvature, cant)) = layout.curvature_and_cant(black_box(s)) {
+                    sum += curvature + cant;
+                }
+            }
+            black_box(sum);
+        }),
+    }])
+}
