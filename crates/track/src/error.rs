@@ -40,6 +40,9 @@ pub enum TrackError {
         /// `before` or `after`.
         side: &'static str,
     },
+    /// An irregularity spectrum name that is not one of the known ones.
+    #[error("unknown spectrum '{0}' (erri-low, erri-high, fra-1 … fra-6)")]
+    UnknownSpectrum(String),
     /// A layout has no element.
     #[error("a layout needs at least one element")]
     NoElements,

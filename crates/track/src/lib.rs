@@ -7,6 +7,9 @@
 //! answers in O(log n) what a vehicle model asks at a distance s: curvature, cant, their rates,
 //! cant angle, heading, plan position, twist over a base, cant deficiency, unbalanced lateral
 //! acceleration and equilibrium speed. Formulas and signs are in [`layout`]; files in [`file`].
+//! [`spectrum`] holds the irregularity spectra (ERRI B176 low/high, FRA classes 1–6) and their
+//! standard deviations in wavelength bands; synthesis, defects, EN 13848 quality figures and the
+//! `raildyn track` command are still to come (issue 13).
 //!
 //! # Frame and signs (a contract every later crate uses)
 //! ```text
@@ -38,10 +41,14 @@
 //!   p = L²/(24R)) and §4.2 (cant deficiency and a_q, EN 13803 form).
 //! - EN 13803 (track alignment design parameters): cant deficiency I = 2b₀·V²/(gR) − D.
 //! - Freight paper §2.1: the curve (R = 601 m, D = 118.5 mm, 1 668 mm gauge).
+//! - Research note §3.1–3.3: the ERRI B176 and FRA spectra, one-sided in angular wavenumber, and
+//!   their band σ (`track_psd_constants.csv`, `track_psd_band_sigma.csv`).
 
 pub mod error;
 pub mod file;
 pub mod layout;
+pub mod spectrum;
 
 pub use error::{Result, TrackError};
 pub use layout::{CurveDirection, Element, GRAVITY, Geometry, Layout, MAX_CANT, TransitionShape};
+pub use spectrum::{Component, ErriLevel, Spectrum, SpectrumKind};
