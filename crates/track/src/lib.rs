@@ -8,8 +8,10 @@
 //! cant angle, heading, plan position, twist over a base, cant deficiency, unbalanced lateral
 //! acceleration and equilibrium speed. Formulas and signs are in [`layout`]; files in [`file`].
 //! [`spectrum`] holds the irregularity spectra (ERRI B176 low/high, FRA classes 1–6) and their
-//! standard deviations in wavelength bands; synthesis, defects, EN 13848 quality figures and the
-//! `raildyn track` command are still to come (issue 13).
+//! standard deviations in wavelength bands; [`synthesis`] draws seeded, band-limited
+//! irregularities from them (sum of cosines, or filtered white noise); [`quality`] gives their
+//! EN 13848 figures (σ in D1 and D2, the largest twist). Discrete defects, measured
+//! irregularities from CSV and the `raildyn track` command are still to come (issue 13).
 //!
 //! # Frame and signs (a contract every later crate uses)
 //! ```text
@@ -47,8 +49,11 @@
 pub mod error;
 pub mod file;
 pub mod layout;
+pub mod quality;
 pub mod spectrum;
+pub mod synthesis;
 
 pub use error::{Result, TrackError};
 pub use layout::{CurveDirection, Element, GRAVITY, Geometry, Layout, MAX_CANT, TransitionShape};
 pub use spectrum::{Component, ErriLevel, Spectrum, SpectrumKind};
+pub use synthesis::{Irregularities, Method, SynthesisOptions, synthesize};

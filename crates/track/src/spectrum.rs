@@ -76,16 +76,16 @@ pub enum SpectrumKind {
 }
 
 /// ERRI B176 corner wavenumbers Ωc, Ωr, Ωs [rad/m] and half base b [m].
-const ERRI_OMEGA_C: f64 = 0.8246;
-const ERRI_OMEGA_R: f64 = 0.0206;
-const ERRI_OMEGA_S: f64 = 0.4380;
+pub(crate) const ERRI_OMEGA_C: f64 = 0.8246;
+pub(crate) const ERRI_OMEGA_R: f64 = 0.0206;
+pub(crate) const ERRI_OMEGA_S: f64 = 0.4380;
 const ERRI_HALF_BASE: f64 = 0.75;
 
 /// FRA's k [-] and Ωc [rad/m].
 const FRA_K: f64 = 0.25;
-const FRA_OMEGA_C: f64 = 0.8245;
+pub(crate) const FRA_OMEGA_C: f64 = 0.8245;
 /// FRA classes 1–6: A_v, A_a [cm²·rad/m], Ωs [rad/m].
-const FRA: [(f64, f64, f64); 6] = [
+pub(crate) const FRA: [(f64, f64, f64); 6] = [
     (1.2107, 3.3634, 0.6046),
     (1.0181, 1.2107, 0.9308),
     (0.6816, 0.4128, 0.8520),
@@ -250,7 +250,7 @@ const GAUSS_16: [(f64, f64); 8] = [
 ];
 
 /// ∫ f(Ω) dΩ from e^a to e^b, as ∫ f(eᵘ) eᵘ du by 16-point Gauss–Legendre on 64 panels.
-fn integrate_log(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+pub(crate) fn integrate_log(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     const PANELS: u32 = 64;
     let h = (b - a) / f64::from(PANELS);
     (0..PANELS)

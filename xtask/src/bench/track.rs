@@ -1,12 +1,16 @@
 //! Benchmark kernel of `raildyn-track` (issue 13): geometry queries of a layout.
 //!
+//! `track/synthesize-10km`: the four irregularity components of ERRI B176 high over 10 km at
+//! 0.05 m (200 001 points each) by filtered white noise, band 1–150 m, seed 1, on one core;
+//! the issue asks ≤ 5 ms.
+//!
 //! `track/layout-query-1m`: one million queries of κ and D (`Layout::curvature_and_cant`) at
 //! pseudo-random distances along the freight paper's curve
 //! (`fixtures/track/freight-curve-r601.toml`, 5 elements over 700 m); the issue asks ≤ 20 ms.
 
 use super::Kernel;
 use anyhow::Result;
-use raildyn::track::Layout;
+use raildyn::track::{Layout, Spectrum, SynthesisOptions, synthesize};
 use std::hint::black_box;
 
 /// Queries per call.
@@ -28,17 +32,31 @@ pub(super) fn kernels() -> Result<Vec<Kernel>> {
             start + (end - start) * unit
         })
         .collect();
-    Ok(vec![Kernel {
-        name: "track/layout-query-1m",
-        bytes: None,
-        run: Box::new(move || {
-            let mut sum = 0.0;
-            for &s in &distances {
-                if let Ok((curvature, cant)) = layout.curvature_and_cant(black_box(s)) {
-                    sum += curvature + cant;
+    let spectrum = Spectrum::from_name("erri-high", 1.0)?;
+    let options = SynthesisOptions {
+        seed: 1,
+        ..SynthesisOptions::default()
+    };
+    Ok(vec![
+        Kernel {
+            name: "track/synthesize-10km",
+            bytes: None,
+            run: Box::new(move || {
+                black_box(synthesize(&spectrum, 0.0, 10_000.0, 0.05, black_box(&options)).ok());
+            }),
+        },
+        Kernel {
+            name: "track/layout-query-1m",
+            bytes: None,
+            run: Box::new(move || {
+                let mut sum = 0.0;
+                for &s in &distances {
+                    if let Ok((curvature, cant)) = layout.curvature_and_cant(black_box(s)) {
+                        sum += curvature + cant;
+                    }
                 }
-            }
-            black_box(sum);
-        }),
-    }])
+                black_box(sum);
+            }),
+        },
+    ])
 }

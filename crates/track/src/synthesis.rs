@@ -1,0 +1,797 @@
+//! Synthetic track irregularities from a [`Spectrum`]: sum of cosines with jittered
+//! wavenumbers, or rational filtering of white noise (streaming, O(1) memory), band-limited,
+//! seeded and reproducible to the bit.
+//!
+//! # Formula
+//! Sum of cosines (research note §3.4): N bins evenly spaced in ln Ω over the band
+//! [2π/λ_max, 2π/λ_min], one wavenumber Ω_k uniform inside each bin (so the track does not
+//! repeat), a phase φ_k uniform in [0, 2π):
+//! ```text
+//! z(s) = Σ_k √(2·S(Ω_k)·ΔΩ_k) · cos(Ω_k·s + φ_k)
+//! ```
+//! Filtered white noise (the spectra are rational; the four components are filtered
+//! interleaved, four recurrences in flight): white noise of two-sided density A/2 per
+//! rad/m — discrete samples of variance π·A/Δs at the spacing Δs — through the stages of each
+//! component's transfer function, each pole discretised exactly for a sample held over a step
+//! (x ← e^(−aΔs)·x + (1 − e^(−aΔs))·u for Ω-pole a), the high-pass s/(s + Ωs) by the bilinear
+//! transform:
+//! ```text
+//! ERRI level, alignment   H = Ωc/((s + Ωr)(s + Ωc))            A = A_v, A_a
+//! ERRI cross level, gauge H = Ωc·s/((s + Ωr)(s + Ωc)(s + Ωs))   A = 4A_v, A_g
+//! FRA level, alignment    H = Ωc/(s·(s + Ωc))                   A = k·A_v, k·A_a
+//! FRA cross level, gauge  H = Ωc/((s + Ωc)(s + Ωs))             A = 4k·A_v
+//! ```
+//! so that the one-sided spectrum of the output is 2·(A/2)·|H(iΩ)|² = S(Ω). FRA's integrator
+//! is made leaky at Ω_min/100, which changes S inside the band by less than 1e-4. The band is
+//! then imposed by second-order Butterworth high- and low-pass sections (bilinear transform,
+//! −3 dB at 2π/λ_max and 2π/λ_min), causal and streaming.
+//!
+//! Each component draws from its own stream: SplitMix64 (Steele, Lea & Flood 2014) seeded with
+//! the seed and the component, normal deviates by the ziggurat method (Marsaglia & Tsang 2000). The same seed gives
+//! the same track bit for bit, whatever the thread count (components never share a stream); the
+//! sums and filters use only IEEE-754 arithmetic and the platform's `exp`, `ln`, `sqrt`, `cos`.
+
+use crate::error::{Result, TrackError};
+use crate::spectrum::{
+    Component, ERRI_OMEGA_C, ERRI_OMEGA_R, ERRI_OMEGA_S, FRA, FRA_OMEGA_C, Spectrum, SpectrumKind,
+    check_band,
+};
+use std::f64::consts::PI;
+
+/// How irregularities are synthesised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// A sum of `terms` cosines with jittered wavenumbers (exactly band-limited).
+    SumOfCosines {
+        /// Number of cosines (bins in ln Ω).
+        terms: usize,
+    },
+    /// Rational filtering of white noise (streaming; the band edges roll off at second order).
+    FilteredNoise,
+}
+
+/// Options of [`synthesize`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SynthesisOptions {
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// Band of wavelengths (shortest, longest) [m] (default 1–150 m).
+    pub band: (f64, f64),
+    /// The method (default: filtered noise).
+    pub method: Method,
+}
+
+impl Default for SynthesisOptions {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            band: (1.0, 150.0),
+            method: Method::FilteredNoise,
+        }
+    }
+}
+
+/// Irregularities sampled at s = start + i·step [m]: per point `level`, `alignment`,
+/// `cross_level` and `gauge` [m] (signs in the crate docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Irregularities {
+    /// First distance s₀ [m].
+    pub start: f64,
+    /// Spacing Δs [m].
+    pub step: f64,
+    /// Mean vertical deviation of the two rails, + up [m].
+    pub level: Vec<f64>,
+    /// Mean lateral deviation of the two rails, + left [m].
+    pub alignment: Vec<f64>,
+    /// z_right − z_left [m].
+    pub cross_level: Vec<f64>,
+    /// Gauge deviation, + wider [m].
+    pub gauge: Vec<f64>,
+}
+
+impl Irregularities {
+    /// The samples of one component.
+    #[must_use]
+    pub fn component(&self, component: Component) -> &[f64] {
+        match component {
+            Component::Level => &self.level,
+            Component::Alignment => &self.alignment,
+            Component::CrossLevel => &self.cross_level,
+            Component::Gauge => &self.gauge,
+        }
+    }
+
+    fn component_mut(&mut self, component: Component) -> &mut Vec<f64> {
+        match component {
+            Component::Level => &mut self.level,
+            Component::Alignment => &mut self.alignment,
+            Component::CrossLevel => &mut self.cross_level,
+            Component::Gauge => &mut self.gauge,
+        }
+    }
+
+    /// Number of points.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.level.len()
+    }
+
+    /// `true` without points.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.level.is_empty()
+    }
+
+    /// The distance of point i [m].
+    #[must_use]
+    pub fn distance(&self, i: usize) -> f64 {
+        #[allow(clippy::cast_precision_loss)]
+        let k = i as f64;
+        self.start + k * self.step
+    }
+
+    /// Per rail at point i: (z_right, z_left, y_right, y_left) [m], with
+    /// z_R,L = level ± cross_level/2 and y_R,L = alignment ∓ gauge/2 (the left rail moves left
+    /// when the gauge widens).
+    #[must_use]
+    pub fn rails(&self, i: usize) -> (f64, f64, f64, f64) {
+        let (c, g) = (0.5 * self.cross_level[i], 0.5 * self.gauge[i]);
+        (
+            self.level[i] + c,
+            self.level[i] - c,
+            self.alignment[i] - g,
+            self.alignment[i] + g,
+        )
+    }
+}
+
+/// The number of steps of `step` from `from` to `to`, which it must divide (to 1e-9 of a step).
+///
+/// # Errors
+/// [`TrackError::Invalid`] for a step that is not finite and > 0, a range that is not
+/// increasing, or a step that does not divide it.
+pub fn steps(from: f64, to: f64, step: f64) -> Result<usize> {
+    if !(step.is_finite() && step > 0.0) {
+        return Err(TrackError::Invalid {
+            name: "step Δs [m]",
+            expected: "finite and > 0",
+            value: step,
+        });
+    }
+    if !(from.is_finite() && to.is_finite() && to > from) {
+        return Err(TrackError::Invalid {
+            name: "range end s₁ [m] (after its start)",
+            expected: "finite and > the start",
+            value: to,
+        });
+    }
+    let n = (to - from) / step;
+    if (n - n.round()).abs() > 1e-9 * n.max(1.0) {
+        return Err(TrackError::Invalid {
+            name: "step Δs [m] (dividing the range)",
+            expected: "a whole fraction of the range",
+            value: step,
+        });
+    }
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    Ok(n.round() as usize)
+}
+
+/// SplitMix64: a 64-bit state advanced by a Weyl increment and mixed (Steele, Lea & Flood
+/// 2014). Bit-identical everywhere.
+#[derive(Debug, Clone)]
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn for_component(seed: u64, component: Component) -> Self {
+        let salt: u64 = match component {
+            Component::Level => 1,
+            Component::Alignment => 2,
+            Component::CrossLevel => 3,
+            Component::Gauge => 4,
+        };
+        let mut rng = Self(seed ^ salt.wrapping_mul(0xD1B5_4A32_D192_ED03));
+        rng.next_u64();
+        rng
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    fn uniform(&mut self) -> f64 {
+        #[allow(clippy::cast_precision_loss)]
+        let x = (self.next_u64() >> 11) as f64;
+        x * (1.0 / (1u64 << 53) as f64)
+    }
+
+    /// A standard normal deviate by the ziggurat method (Marsaglia & Tsang 2000, 128 layers):
+    /// one 64-bit draw picks the layer (low 7 bits) and a signed abscissa (high 53 bits); the
+    /// rare draws outside a layer's rectangle are tested against the density, and the base
+    /// layer's tail beyond R is sampled exactly (Marsaglia 1964).
+    fn normal(&mut self, zig: &Ziggurat) -> f64 {
+        loop {
+            let bits = self.next_u64();
+            let layer = (bits & 0x7f) as usize;
+            #[allow(clippy::cast_precision_loss)]
+            let u = (bits >> 11) as f64 * (1.0 / (1u64 << 52) as f64) - 1.0;
+            let x = u * zig.x[layer];
+            if x.abs() < zig.x[layer + 1] {
+                return x;
+            }
+            if layer == 0 {
+                loop {
+                    let a = -(1.0 - self.uniform()).ln() / ZIGGURAT_R;
+                    let b = -(1.0 - self.uniform()).ln();
+                    if 2.0 * b > a * a {
+                        return if u < 0.0 {
+                            -(ZIGGURAT_R + a)
+                        } else {
+                            ZIGGURAT_R + a
+                        };
+                    }
+                }
+            }
+            let y = zig.f[layer + 1] + self.uniform() * (zig.f[layer] - zig.f[layer + 1]);
+            if y < (-0.5 * x * x).exp() {
+                return x;
+            }
+        }
+    }
+}
+
+/// The ziggurat's right edge R and layer area V for 128 layers (Marsaglia & Tsang 2000).
+const ZIGGURAT_R: f64 = 3.442_619_855_899;
+const ZIGGURAT_V: f64 = 9.912_563_035_262_17e-3;
+
+/// The ziggurat's layer edges x₀ > x₁ = R > … > x₁₂₈ = 0 and f(xᵢ) = exp(−xᵢ²/2), built once:
+/// x₀ = V/f(R), x_{i+1} = f⁻¹(f(xᵢ) + V/xᵢ).
+#[derive(Debug, Clone)]
+struct Ziggurat {
+    x: [f64; 129],
+    f: [f64; 129],
+}
+
+impl Ziggurat {
+    fn new() -> Self {
+        let density = |x: f64| (-0.5 * x * x).exp();
+        let mut x = [0.0; 129];
+        x[0] = ZIGGURAT_V / density(ZIGGURAT_R);
+        x[1] = ZIGGURAT_R;
+        for i in 1..127 {
+            x[i + 1] = (-2.0 * (ZIGGURAT_V / x[i] + density(x[i])).ln()).sqrt();
+        }
+        x[128] = 0.0;
+        let mut f = [0.0; 129];
+        for (fi, xi) in f.iter_mut().zip(&x) {
+            *fi = density(*xi);
+        }
+        // The base layer is a rectangle of height f(R) plus the tail: its "f(x₀)" is 0.
+        f[0] = 0.0;
+        Self { x, f }
+    }
+}
+
+/// One stage of a component's filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stage {
+    /// x' = −a·x + u (a pole at −a with unit input).
+    Pole(f64),
+    /// x' = −a·(x − u) (a pole at −a with unit DC gain).
+    UnitPole(f64),
+    /// y = u − (x' = −a·(x − u)): the first-order high-pass s/(s + a).
+    HighPass(f64),
+}
+
+/// A component's noise density A [m²·rad/m] and stages (module docs).
+fn filter_of(spectrum: &Spectrum, component: Component, omega_min: f64) -> (f64, Vec<Stage>) {
+    // The one-sided densities at Ω → the constant of Ωc²/(…) follow from Spectrum::density:
+    // recover A from the density at a reference Ω, which keeps the constants in one place.
+    let reference = 1.0;
+    let w2 = reference * reference;
+    match spectrum.kind() {
+        SpectrumKind::Erri(_) => {
+            let (c, r, s) = (ERRI_OMEGA_C, ERRI_OMEGA_R, ERRI_OMEGA_S);
+            let base = c * c / ((w2 + r * r) * (w2 + c * c));
+            let hp = w2 / (w2 + s * s);
+            match component {
+                Component::Level | Component::Alignment => (
+                    spectrum.density(component, reference) / base,
+                    vec![Stage::Pole(r), Stage::UnitPole(c)],
+                ),
+                Component::CrossLevel | Component::Gauge => (
+                    spectrum.density(component, reference) / (base * hp),
+                    vec![Stage::Pole(r), Stage::UnitPole(c), Stage::HighPass(s)],
+                ),
+            }
+        }
+        SpectrumKind::Fra(class) => {
+            let c = FRA_OMEGA_C;
+            match component {
+                Component::Level | Component::Alignment => (
+                    spectrum.density(component, reference) * w2 * (w2 + c * c) / (c * c),
+                    vec![Stage::Pole(omega_min / 100.0), Stage::UnitPole(c)],
+                ),
+                Component::CrossLevel | Component::Gauge => {
+                    let s = FRA[usize::from(class - 1)].2;
+                    (
+                        spectrum.density(component, reference) * (w2 + c * c) * (w2 + s * s)
+                            / (c * c),
+                        vec![Stage::Pole(s), Stage::UnitPole(c)],
+                    )
+                }
+            }
+        }
+    }
+}
+
+/// A second-order Butterworth section (bilinear transform), direct form II transposed.
+#[derive(Debug, Clone, Copy)]
+struct Biquad {
+    b: [f64; 3],
+    a: [f64; 2],
+    z: [f64; 2],
+}
+
+impl Biquad {
+    /// Low-pass (`high` false) or high-pass at the angular wavenumber `cutoff` [rad/m] for the
+    /// sample spacing `step` [m].
+    fn butterworth(cutoff: f64, step: f64, high: bool) -> Self {
+        let k = (0.5 * cutoff * step).tan();
+        let (k2, q) = (k * k, std::f64::consts::SQRT_2);
+        let norm = 1.0 / (1.0 + q * k + k2);
+        let b = if high {
+            [norm, -2.0 * norm, norm]
+        } else {
+            [k2 * norm, 2.0 * k2 * norm, k2 * norm]
+        };
+        Self {
+            b,
+            a: [2.0 * (k2 - 1.0) * norm, (1.0 - q * k + k2) * norm],
+            z: [0.0; 2],
+        }
+    }
+
+    fn apply(&mut self, x: f64) -> f64 {
+        let y = self.b[0] * x + self.z[0];
+        self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
+        self.z[1] = self.b[2] * x - self.a[1] * y;
+        y
+    }
+}
+
+/// Synthesise the four components of `spectrum` on s = from, from + step, …, to [m].
+///
+/// # Errors
+/// As [`steps`] for the range; [`TrackError::Invalid`] for a bad band, a band whose shortest
+/// wavelength is below two steps (beyond the Nyquist wavenumber), or zero cosines.
+///
+/// # Examples
+/// ```
+/// use raildyn_track::spectrum::{Component, Spectrum};
+/// use raildyn_track::synthesis::{SynthesisOptions, synthesize};
+///
+/// let erri = Spectrum::from_name("erri-high", 1.0)?;
+/// let a = synthesize(&erri, 0.0, 1000.0, 0.25, &SynthesisOptions { seed: 7, ..SynthesisOptions::default() })?;
+/// let b = synthesize(&erri, 0.0, 1000.0, 0.25, &SynthesisOptions { seed: 7, ..SynthesisOptions::default() })?;
+/// assert_eq!(a.len(), 4001);
+/// assert!(a.level.iter().zip(&b.level).all(|(x, y)| x.to_bits() == y.to_bits()));
+/// # Ok::<(), raildyn_track::TrackError>(())
+/// ```
+pub fn synthesize(
+    spectrum: &Spectrum,
+    from: f64,
+    to: f64,
+    step: f64,
+    options: &SynthesisOptions,
+) -> Result<Irregularities> {
+    let n = steps(from, to, step)? + 1;
+    let (shortest, longest) = check_band(options.band.0, options.band.1)?;
+    if shortest < 2.0 * step {
+        return Err(TrackError::Invalid {
+            name: "shortest wavelength of the band [m] (at least two steps)",
+            expected: "≥ 2·Δs",
+            value: shortest,
+        });
+    }
+    let (omega_min, omega_max) = (2.0 * PI / longest, 2.0 * PI / shortest);
+    let mut out = Irregularities {
+        start: from,
+        step,
+        level: Vec::new(),
+        alignment: Vec::new(),
+        cross_level: Vec::new(),
+        gauge: Vec::new(),
+    };
+    match options.method {
+        Method::SumOfCosines { terms } => {
+            if terms == 0 {
+                return Err(TrackError::Invalid {
+                    name: "number of cosines",
+                    expected: "at least 1",
+                    value: 0.0,
+                });
+            }
+            for component in Component::ALL {
+                let mut rng = SplitMix::for_component(options.seed, component);
+                *out.component_mut(component) = cosines(
+                    spectrum,
+                    component,
+                    (omega_min, omega_max),
+                    terms,
+                    from,
+                    step,
+                    n,
+                    &mut rng,
+                );
+            }
+        }
+        Method::FilteredNoise => {
+            let [level, alignment, cross_level, gauge] =
+                filtered_all(spectrum, (omega_min, omega_max), step, n, options.seed);
+            (out.level, out.alignment, out.cross_level, out.gauge) =
+                (level, alignment, cross_level, gauge);
+        }
+    }
+    Ok(out)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn cosines(
+    spectrum: &Spectrum,
+    component: Component,
+    (omega_min, omega_max): (f64, f64),
+    terms: usize,
+    from: f64,
+    step: f64,
+    n: usize,
+    rng: &mut SplitMix,
+) -> Vec<f64> {
+    let mut z = vec![0.0; n];
+    let (a, b) = (omega_min.ln(), omega_max.ln());
+    #[allow(clippy::cast_precision_loss)]
+    let width = (b - a) / terms as f64;
+    for k in 0..terms {
+        #[allow(clippy::cast_precision_loss)]
+        let (lo, hi) = (
+            (a + width * k as f64).exp(),
+            (a + width * (k + 1) as f64).exp(),
+        );
+        let omega = lo + (hi - lo) * rng.uniform();
+        let phase = 2.0 * PI * rng.uniform();
+        let amplitude = (2.0 * spectrum.density(component, omega) * (hi - lo)).sqrt();
+        // cos(Ω(s₀ + iΔs) + φ) by rotation, re-anchored every 1024 points against drift.
+        let (c, s) = ((omega * step).cos(), (omega * step).sin());
+        let (mut re, mut im) = (0.0, 0.0);
+        for (i, value) in z.iter_mut().enumerate() {
+            if i % 1024 == 0 {
+                #[allow(clippy::cast_precision_loss)]
+                let angle = omega * (from + step * i as f64) + phase;
+                (re, im) = (angle.cos(), angle.sin());
+            }
+            *value += amplitude * re;
+            (re, im) = (re * c - im * s, re * s + im * c);
+        }
+    }
+    z
+}
+
+/// A first-order section in the generic form y = c₀·u + c₁·x, x ← d·x + e·u: a pole
+/// (y = x; exact for a held input), a unit-gain pole, a high-pass s/(s + a) (bilinear:
+/// y_n = g·(u_n − u_{n−1}) + p·y_{n−1}, g = 1/(1 + aΔs/2), p = (1 − aΔs/2)/(1 + aΔs/2)), or the
+/// identity (to pad a component's chain to the common length).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Generic {
+    c0: f64,
+    c1: f64,
+    d: f64,
+    e: f64,
+}
+
+impl Generic {
+    const IDENTITY: Self = Self {
+        c0: 1.0,
+        c1: 0.0,
+        d: 0.0,
+        e: 0.0,
+    };
+
+    /// A stage discretised exactly for a sample held over `step` [m].
+    fn from_stage(stage: Stage, step: f64) -> Self {
+        let pole = |a: f64| (-a * step).exp();
+        match stage {
+            Stage::Pole(a) => Self {
+                c0: 0.0,
+                c1: 1.0,
+                d: pole(a),
+                e: (1.0 - pole(a)) / a,
+            },
+            Stage::UnitPole(a) => Self {
+                c0: 0.0,
+                c1: 1.0,
+                d: pole(a),
+                e: 1.0 - pole(a),
+            },
+            // The high-pass by the bilinear transform: its input is the smooth output of the
+            // low-pass stages, not a held sample (held, its steps would pass whole).
+            Stage::HighPass(a) => {
+                let (g, p) = (
+                    1.0 / (1.0 + 0.5 * a * step),
+                    (1.0 - 0.5 * a * step) / (1.0 + 0.5 * a * step),
+                );
+                Self {
+                    c0: g,
+                    c1: 1.0,
+                    d: p,
+                    e: g * (p - 1.0),
+                }
+            }
+        }
+    }
+}
+
+/// The four components by filtered noise, interleaved: each component's white noise from its
+/// own stream, then every sample of the four runs through the same number of generic sections
+/// and the two band-edge biquads, so that four independent recurrences are in flight at once.
+fn filtered_all(
+    spectrum: &Spectrum,
+    (omega_min, omega_max): (f64, f64),
+    step: f64,
+    n: usize,
+    seed: u64,
+) -> [Vec<f64>; 4] {
+    const STAGES: usize = 3;
+    let zig = Ziggurat::new();
+    let mut sections = [[Generic::IDENTITY; 4]; STAGES];
+    let mut sigma = [0.0; 4];
+    let mut slowest = omega_min;
+    for (k, component) in Component::ALL.into_iter().enumerate() {
+        let (density, stages) = filter_of(spectrum, component, omega_min);
+        sigma[k] = (PI * density / step).sqrt();
+        for (j, stage) in stages.iter().enumerate() {
+            sections[j][k] = Generic::from_stage(*stage, step);
+            let a = match *stage {
+                Stage::Pole(a) | Stage::UnitPole(a) | Stage::HighPass(a) => a,
+            };
+            // Run-in: ten time constants of the slowest stage that the band passes (FRA's
+            // leaky integrator is slower, but the high-pass edge removes what it holds).
+            if a > omega_min / 50.0 {
+                slowest = slowest.min(a);
+            }
+        }
+    }
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let run_in = (10.0 / (slowest * step)).ceil() as usize;
+    let total = run_in + n;
+    // White noise, one stream per component.
+    let noise: Vec<Vec<f64>> = Component::ALL
+        .into_iter()
+        .enumerate()
+        .map(|(k, component)| {
+            let mut rng = SplitMix::for_component(seed, component);
+            (0..total).map(|_| sigma[k] * rng.normal(&zig)).collect()
+        })
+        .collect();
+    let high = Biquad::butterworth(omega_min, step, true);
+    let low = Biquad::butterworth(omega_max, step, false);
+    let mut state = [[0.0_f64; 4]; STAGES];
+    let mut edges = [[high; 4], [low; 4]];
+    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
+    // Four buffers read at the same index.
+    #[allow(clippy::needless_range_loop)]
+    for i in 0..total {
+        let mut u = [noise[0][i], noise[1][i], noise[2][i], noise[3][i]];
+        for (section, x) in sections.iter().zip(&mut state) {
+            for k in 0..4 {
+                let s = section[k];
+                let y = s.c0 * u[k] + s.c1 * x[k];
+                x[k] = s.d * x[k] + s.e * u[k];
+                u[k] = y;
+            }
+        }
+        for edge in &mut edges {
+            for k in 0..4 {
+                u[k] = edge[k].apply(u[k]);
+            }
+        }
+        if i >= run_in {
+            for k in 0..4 {
+                out[k].push(u[k]);
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sample variance of a band-limited synthesis against the variance it must have: the
+    /// spectrum's integral over the band for the sum of cosines, and that integral weighted by
+    /// the band edges' second-order Butterworth responses, (Ω/Ω_l)⁴/(1 + (Ω/Ω_l)⁴) and
+    /// 1/(1 + (Ω/Ω_h)⁴), for the filtered noise. Over 40 km at 0.2 m, six seeds gave ratios
+    /// within ±2.9 % for the filtered noise (its power sits near the 25 m edge, an effective
+    /// bandwidth of about 0.3 rad/m: a standard error of √(2π/(L·B)) ≈ 2.3 %) and ±1.0 % for
+    /// the cosines (whose amplitudes are not random); tolerances 8 % and 3 %.
+    #[test]
+    fn band_variance_of_long_tracks_matches_the_spectrum() {
+        use crate::spectrum::integrate_log;
+        let spectrum = Spectrum::from_name("erri-high", 1.0).unwrap();
+        let (lo, hi) = (2.0 * PI / 25.0, 2.0 * PI / 3.0);
+        for method in [Method::FilteredNoise, Method::SumOfCosines { terms: 500 }] {
+            let options = SynthesisOptions {
+                seed: 42,
+                band: (3.0, 25.0),
+                method,
+            };
+            let track = synthesize(&spectrum, 0.0, 40_000.0, 0.2, &options).unwrap();
+            for component in Component::ALL {
+                let z = track.component(component);
+                #[allow(clippy::cast_precision_loss)]
+                let variance = z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64;
+                let expected = match method {
+                    Method::SumOfCosines { .. } => {
+                        spectrum.band_sigma(component, 3.0, 25.0).unwrap().powi(2)
+                    }
+                    Method::FilteredNoise => integrate_log(
+                        |w| {
+                            let (h, l) = ((w / lo).powi(4), (w / hi).powi(4));
+                            spectrum.density(component, w) * h / (1.0 + h) / (1.0 + l)
+                        },
+                        1e-4_f64.ln(),
+                        100.0_f64.ln(),
+                    ),
+                };
+                let tolerance = match method {
+                    Method::FilteredNoise => 0.08,
+                    Method::SumOfCosines { .. } => 0.03,
+                };
+                assert!(
+                    (variance / expected - 1.0).abs() < tolerance,
+                    "{method:?} {component:?}: {variance} vs {expected}"
+                );
+            }
+        }
+    }
+
+    /// Without band edges close to it, the filtered noise gives the closed-form total variance
+    /// of the ERRI level spectrum, σ² = π·A·Ωc/(2Ωr(Ωr + Ωc)), with the band opened to 0.2–20 000 m.
+    #[test]
+    fn filtered_noise_has_the_closed_form_variance() {
+        let spectrum = Spectrum::from_name("erri-low", 1.0).unwrap();
+        let options = SynthesisOptions {
+            seed: 3,
+            band: (0.2, 20_000.0),
+            method: Method::FilteredNoise,
+        };
+        let track = synthesize(&spectrum, 0.0, 200_000.0, 0.05, &options).unwrap();
+        let z = &track.level;
+        #[allow(clippy::cast_precision_loss)]
+        let variance = z.iter().map(|v| v * v).sum::<f64>() / z.len() as f64;
+        let (c, r) = (0.8246_f64, 0.0206_f64);
+        let analytic = PI * 4.032e-7 * c / (2.0 * r * (r + c));
+        // Correlation length 1/Ωr ≈ 49 m over 200 km: a relative standard error of about
+        // √(2·49/200 000) = 0.022; tolerance 0.1.
+        assert!(
+            (variance / analytic - 1.0).abs() < 0.1,
+            "{variance} vs {analytic}"
+        );
+    }
+
+    /// The ziggurat's deviates: mean 0, variance 1, kurtosis 3 and the two-sided tail beyond
+    /// 3 (0.2700 %) within five standard errors of 10⁶ draws; the tail beyond R is reached.
+    #[test]
+    fn ziggurat_deviates_are_standard_normal() {
+        let zig = Ziggurat::new();
+        assert!((zig.x[1] - ZIGGURAT_R).abs() < 1e-15 && zig.x[127] > 0.0 && zig.x[127] < 0.3);
+        let mut rng = SplitMix::for_component(99, Component::Level);
+        let n = 1_000_000;
+        let draws: Vec<f64> = (0..n).map(|_| rng.normal(&zig)).collect();
+        let nf = f64::from(n);
+        let mean = draws.iter().sum::<f64>() / nf;
+        let var = draws.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / nf;
+        let kurtosis = draws.iter().map(|x| (x - mean).powi(4)).sum::<f64>() / nf / (var * var);
+        #[allow(clippy::cast_precision_loss)]
+        let beyond_3 = draws.iter().filter(|x| x.abs() > 3.0).count() as f64 / nf;
+        assert!(mean.abs() < 5.0 / nf.sqrt(), "mean {mean}");
+        assert!(
+            (var - 1.0).abs() < 5.0 * (2.0 / nf).sqrt(),
+            "variance {var}"
+        );
+        assert!(
+            (kurtosis - 3.0).abs() < 5.0 * (24.0 / nf).sqrt(),
+            "kurtosis {kurtosis}"
+        );
+        let p = 0.002_699_796;
+        assert!(
+            (beyond_3 - p).abs() < 5.0 * (p / nf).sqrt(),
+            "tail {beyond_3}"
+        );
+        assert!(draws.iter().any(|x| x.abs() > ZIGGURAT_R));
+    }
+
+    #[test]
+    fn reseeding_is_bit_identical_and_seeds_differ() {
+        let spectrum = Spectrum::from_name("fra-5", 1.0).unwrap();
+        for method in [Method::FilteredNoise, Method::SumOfCosines { terms: 50 }] {
+            let options = SynthesisOptions {
+                seed: 11,
+                method,
+                ..SynthesisOptions::default()
+            };
+            let a = synthesize(&spectrum, 0.0, 500.0, 0.05, &options).unwrap();
+            let b = synthesize(&spectrum, 0.0, 500.0, 0.05, &options).unwrap();
+            for c in Component::ALL {
+                assert!(
+                    a.component(c)
+                        .iter()
+                        .zip(b.component(c))
+                        .all(|(x, y)| x.to_bits() == y.to_bits())
+                );
+            }
+            let other = SynthesisOptions {
+                seed: 12,
+                ..options
+            };
+            let d = synthesize(&spectrum, 0.0, 500.0, 0.05, &other).unwrap();
+            assert!(
+                a.level
+                    .iter()
+                    .zip(&d.level)
+                    .any(|(x, y)| x.to_bits() != y.to_bits())
+            );
+            // The components draw from their own streams.
+            assert!(
+                a.level
+                    .iter()
+                    .zip(&a.alignment)
+                    .any(|(x, y)| x.to_bits() != y.to_bits())
+            );
+        }
+    }
+
+    #[test]
+    fn bad_ranges_and_bands_are_named() {
+        let spectrum = Spectrum::from_name("erri-low", 1.0).unwrap();
+        let options = SynthesisOptions::default();
+        assert!(matches!(
+            synthesize(&spectrum, 0.0, 10.0, 0.3, &options),
+            Err(TrackError::Invalid {
+                name: "step Δs [m] (dividing the range)",
+                ..
+            })
+        ));
+        assert!(matches!(
+            synthesize(&spectrum, 0.0, 10.0, 0.6, &options),
+            Err(TrackError::Invalid { .. })
+        ));
+        let coarse = SynthesisOptions {
+            band: (0.5, 150.0),
+            ..options
+        };
+        assert!(matches!(
+            synthesize(&spectrum, 0.0, 10.0, 0.5, &coarse),
+            Err(TrackError::Invalid { .. })
+        ));
+        assert_eq!(steps(0.0, 10_000.0, 0.05).unwrap(), 200_000);
+    }
+
+    #[test]
+    fn rails_follow_the_sign_contract() {
+        let t = Irregularities {
+            start: 0.0,
+            step: 1.0,
+            level: vec![1.0],
+            alignment: vec![2.0],
+            cross_level: vec![0.5],
+            gauge: vec![0.2],
+        };
+        assert_eq!(t.rails(0), (1.25, 0.75, 1.9, 2.1));
+    }
+}
