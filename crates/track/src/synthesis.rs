@@ -330,12 +330,12 @@ fn filter_of(spectrum: &Spectrum, component: Component, omega_min: f64) -> (f64,
     }
 }
 
-/// A second-order Butterworth section (bilinear transform), direct form II transposed.
+/// The coefficients of a second-order Butterworth section (bilinear transform), run in direct
+/// form II transposed.
 #[derive(Debug, Clone, Copy)]
 struct Biquad {
     b: [f64; 3],
     a: [f64; 2],
-    z: [f64; 2],
 }
 
 impl Biquad {
@@ -353,15 +353,7 @@ impl Biquad {
         Self {
             b,
             a: [2.0 * (k2 - 1.0) * norm, (1.0 - q * k + k2) * norm],
-            z: [0.0; 2],
         }
-    }
-
-    fn apply(&mut self, x: f64) -> f64 {
-        let y = self.b[0] * x + self.z[0];
-        self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
-        self.z[1] = self.b[2] * x - self.a[1] * y;
-        y
     }
 }
 
@@ -567,41 +559,45 @@ fn filtered_all(
     }
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
     let run_in = (10.0 / (slowest * step)).ceil() as usize;
-    let total = run_in + n;
-    // White noise, one stream per component.
-    let noise: Vec<Vec<f64>> = Component::ALL
-        .into_iter()
-        .enumerate()
-        .map(|(k, component)| {
-            let mut rng = SplitMix::for_component(seed, component);
-            (0..total).map(|_| sigma[k] * rng.normal(&zig)).collect()
-        })
-        .collect();
-    let high = Biquad::butterworth(omega_min, step, true);
-    let low = Biquad::butterworth(omega_max, step, false);
-    let mut state = [[0.0_f64; 4]; STAGES];
-    let mut edges = [[high; 4], [low; 4]];
-    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
-    // Four buffers read at the same index.
-    #[allow(clippy::needless_range_loop)]
-    for i in 0..total {
-        let mut u = [noise[0][i], noise[1][i], noise[2][i], noise[3][i]];
-        for (section, x) in sections.iter().zip(&mut state) {
+    let mut rngs = Component::ALL.map(|component| SplitMix::for_component(seed, component));
+    // Coefficients by field and lane, states in locals: four lanes side by side.
+    let field = |f: fn(&Generic) -> f64| sections.map(|lanes| lanes.map(|g| f(&g)));
+    let (c0, c1, d, e) = (
+        field(|g| g.c0),
+        field(|g| g.c1),
+        field(|g| g.d),
+        field(|g| g.e),
+    );
+    let mut x = [[0.0_f64; 4]; STAGES];
+    let edges = [
+        Biquad::butterworth(omega_min, step, true),
+        Biquad::butterworth(omega_max, step, false),
+    ];
+    let mut z = [[[0.0_f64; 4]; 2]; 2];
+    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; n]);
+    for i in 0..run_in + n {
+        let mut u = [0.0; 4];
+        for k in 0..4 {
+            u[k] = sigma[k] * rngs[k].normal(&zig);
+        }
+        for s in 0..STAGES {
             for k in 0..4 {
-                let s = section[k];
-                let y = s.c0 * u[k] + s.c1 * x[k];
-                x[k] = s.d * x[k] + s.e * u[k];
+                let y = c0[s][k] * u[k] + c1[s][k] * x[s][k];
+                x[s][k] = d[s][k] * x[s][k] + e[s][k] * u[k];
                 u[k] = y;
             }
         }
-        for edge in &mut edges {
+        for (edge, z) in edges.iter().zip(&mut z) {
             for k in 0..4 {
-                u[k] = edge[k].apply(u[k]);
+                let y = edge.b[0] * u[k] + z[0][k];
+                z[0][k] = edge.b[1] * u[k] - edge.a[0] * y + z[1][k];
+                z[1][k] = edge.b[2] * u[k] - edge.a[1] * y;
+                u[k] = y;
             }
         }
         if i >= run_in {
             for k in 0..4 {
-                out[k].push(u[k]);
+                out[k][i - run_in] = u[k];
             }
         }
     }
