@@ -8,7 +8,6 @@ use raildyn_contact::kalker::kalker_coefficients;
 use raildyn_contact::profile::{Profile, RailProfile, WheelProfile, s1002_wheel};
 use raildyn_contact::{ElasticMaterial, combined, nadal_limit};
 use std::collections::HashMap;
-use std::path::PathBuf;
 use std::sync::{Mutex, OnceLock};
 
 /// Lateral range of the Δr sweep of a conicity case [m] (EN 15302 amplitudes reach 7.5 mm).
@@ -107,12 +106,8 @@ pub(super) struct TrackCase<'a> {
     pub(super) method: &'a str,
 }
 
-fn fixtures() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
-}
-
 fn read_profile(name: &str) -> Result<Profile, String> {
-    let path = fixtures().join(name);
+    let path = super::fixtures().join(name);
     let text = std::fs::read_to_string(&path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     Profile::from_mm_text(&text).map_err(|e| format!("{}: {e}", path.display()))
@@ -186,7 +181,7 @@ pub(super) fn conicity(case: &TrackCase<'_>) -> Result<f64, String> {
 /// tan γe from a Δr table file (`y_mm,delta_r_mm`) under `fixtures/`.
 pub(super) fn table_conicity(file: &str, amplitude: f64, method_name: &str) -> Result<f64, String> {
     let table = cached(format!("table|{file}"), || {
-        let path = fixtures().join(file);
+        let path = super::fixtures().join(file);
         DeltaRTable::read_csv_mm(&path).map_err(|e| e.to_string())
     })?;
     let c = conicity_curve(&table, &[amplitude], method(method_name)?).map_err(err)?;

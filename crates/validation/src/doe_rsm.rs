@@ -7,7 +7,6 @@ use raildyn_doe_rsm::{
     Regression, Selection, Sense, StepwiseOptions, Termination, stepwise,
 };
 use serde::Deserialize;
-use std::path::PathBuf;
 
 /// A rotatable (or other) central composite design, as a case names it.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -141,10 +140,6 @@ pub struct StepwiseOptimumCase {
     pub high: Option<f64>,
 }
 
-fn fixtures() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
-}
-
 pub(super) fn alpha(c: &AlphaCase) -> Result<f64, String> {
     c.design
         .design()?
@@ -196,7 +191,7 @@ pub(super) fn categorical_run(c: &CategoricalRunCase) -> Result<f64, String> {
 
 /// Full quadratic fit (must succeed), then stepwise; the selection must be `expected_terms`.
 fn chain(c: &ChainSpec) -> Result<(Selection, Vec<Vec<f64>>), String> {
-    let path = fixtures().join(&c.data);
+    let path = super::fixtures().join(&c.data);
     let table = DataTable::read_csv(&path).map_err(|e| e.to_string())?;
     let points = table.points(&c.factors).map_err(|e| e.to_string())?;
     let y = table.column(&c.response).map_err(|e| e.to_string())?;

@@ -47,6 +47,11 @@ pub use table::render_table;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
+/// The workspace's `fixtures/` folder, located from this crate's manifest (never the cwd).
+fn fixtures() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
+}
+
 /// Errors of loading paper cases (a case that loads but cannot be evaluated is a `FAIL` row).
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

@@ -3,11 +3,6 @@
 
 use raildyn_track::Layout;
 use serde::Deserialize;
-use std::path::PathBuf;
-
-fn fixtures() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
-}
 
 /// A quantity of a layout file at one distance.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -30,7 +25,8 @@ pub struct CurveCase {
 
 /// Evaluate a [`CurveCase`].
 pub(super) fn curve(c: &CurveCase) -> Result<f64, String> {
-    let layout = Layout::read_toml(&fixtures().join(&c.layout)).map_err(|e| e.to_string())?;
+    let layout =
+        Layout::read_toml(&super::fixtures().join(&c.layout)).map_err(|e| e.to_string())?;
     let speed = || {
         c.speed_kmh
             .map(|v| v / 3.6)

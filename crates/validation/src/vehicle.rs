@@ -4,11 +4,6 @@
 use raildyn_vehicle::model::{Coordinate, CreepWheelset, Element, LinearModel};
 use raildyn_vehicle::{ConicalWheelset, SearchOptions, critical, critical_speed, file, modes};
 use serde::Deserialize;
-use std::path::PathBuf;
-
-fn fixtures() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fixtures")
-}
 
 /// The critical speed of a vehicle file (by the eigenvalue scan or by Newton on the boundary).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -70,7 +65,7 @@ fn read(
     constraint: Option<&str>,
     set: &[String],
 ) -> Result<file::VehicleFile, String> {
-    let path = fixtures().join(vehicle);
+    let path = super::fixtures().join(vehicle);
     let mut text =
         std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     if let Some(c) = constraint {
