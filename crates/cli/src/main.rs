@@ -40,6 +40,8 @@ enum Command {
     Criteria(cmd::criteria::CriteriaArgs),
     /// Butterworth low-pass filtering of CSV columns (zero phase or causal).
     Filter(cmd::filter::FilterArgs),
+    /// Track as data: sample a layout with irregularities; EN 13848 quality figures.
+    Track(cmd::track::TrackArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Rsm(args) => cmd::rsm::run(&args),
         Command::Criteria(args) => cmd::criteria::run(&args),
         Command::Filter(args) => cmd::filter::run(&args),
+        Command::Track(args) => cmd::track::run(&args),
     };
     match outcome {
         Ok(text) => {

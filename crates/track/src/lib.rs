@@ -10,8 +10,9 @@
 //! [`spectrum`] holds the irregularity spectra (ERRI B176 low/high, FRA classes 1–6) and their
 //! standard deviations in wavelength bands; [`synthesis`] draws seeded, band-limited
 //! irregularities from them (sum of cosines, or filtered white noise); [`quality`] gives their
-//! EN 13848 figures (σ in D1 and D2, the largest twist). Discrete defects, measured
-//! irregularities from CSV and the `raildyn track` command are still to come (issue 13).
+//! EN 13848 figures (σ in D1 and D2, the largest twist); `Irregularities` also reads measured
+//! sets from CSV and takes discrete defects (a cosine dip, an S-bend, a gauge ramp). The
+//! command line is `raildyn track build|quality`.
 //!
 //! # Frame and signs (a contract every later crate uses)
 //! ```text
@@ -56,4 +57,4 @@ pub mod synthesis;
 pub use error::{Result, TrackError};
 pub use layout::{CurveDirection, Element, GRAVITY, Geometry, Layout, MAX_CANT, TransitionShape};
 pub use spectrum::{Component, ErriLevel, Spectrum, SpectrumKind};
-pub use synthesis::{Irregularities, Method, SynthesisOptions, synthesize};
+pub use synthesis::{Defect, Irregularities, Method, SynthesisOptions, synthesize};

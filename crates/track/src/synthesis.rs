@@ -89,7 +89,268 @@ pub struct Irregularities {
     pub gauge: Vec<f64>,
 }
 
+/// A discrete defect added on top of the irregularities (the paper's §2.1: a dip, an alignment
+/// inversion and a gauge reduction near the point of derailment).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Defect {
+    /// A cosine dip of the level, z = −(d/2)·(1 + cos(2π(s − s_c)/L)) for |s − s_c| ≤ L/2:
+    /// −d at the centre, zero with zero slope at both ends.
+    Dip {
+        /// Centre s_c [m].
+        centre: f64,
+        /// Length L [m] (> 0).
+        length: f64,
+        /// Depth d [m] (> 0 lowers the track).
+        depth: f64,
+    },
+    /// A lateral S-bend of the alignment, one sine period y = a·sin(2πξ), ξ = (s − s_c)/L + ½
+    /// for |s − s_c| ≤ L/2: to the left (a > 0) then to the right.
+    SBend {
+        /// Centre s_c [m].
+        centre: f64,
+        /// Length L [m] (> 0).
+        length: f64,
+        /// Amplitude a [m] (+ left first).
+        amplitude: f64,
+    },
+    /// A gauge ramp: the gauge changes linearly by Δ over `ramp`, holds over `hold`, and
+    /// returns over `ramp`, from `start`.
+    GaugeRamp {
+        /// Start of the first ramp [m].
+        start: f64,
+        /// Length of each ramp [m] (> 0).
+        ramp: f64,
+        /// Length of the plateau [m] (≥ 0).
+        hold: f64,
+        /// Gauge change Δ [m] (< 0 narrows).
+        change: f64,
+    },
+}
+
+impl Defect {
+    /// The defect's value at s [m] (zero outside it).
+    fn value_at(&self, s: f64) -> f64 {
+        match *self {
+            Self::Dip {
+                centre,
+                length,
+                depth,
+            } => {
+                let u = (s - centre) / length;
+                if u.abs() <= 0.5 {
+                    -0.5 * depth * (1.0 + (2.0 * PI * u).cos())
+                } else {
+                    0.0
+                }
+            }
+            Self::SBend {
+                centre,
+                length,
+                amplitude,
+            } => {
+                let u = (s - centre) / length;
+                if u.abs() <= 0.5 {
+                    amplitude * (2.0 * PI * (u + 0.5)).sin()
+                } else {
+                    0.0
+                }
+            }
+            Self::GaugeRamp {
+                start,
+                ramp,
+                hold,
+                change,
+            } => {
+                let t = s - start;
+                if t <= 0.0 || t >= 2.0 * ramp + hold {
+                    0.0
+                } else if t < ramp {
+                    change * t / ramp
+                } else if t <= ramp + hold {
+                    change
+                } else {
+                    change * (2.0 * ramp + hold - t) / ramp
+                }
+            }
+        }
+    }
+
+    fn check(&self) -> Result<()> {
+        let finite = |name: &'static str, value: f64| {
+            if value.is_finite() {
+                Ok(())
+            } else {
+                Err(TrackError::Invalid {
+                    name,
+                    expected: "finite",
+                    value,
+                })
+            }
+        };
+        let positive = |name: &'static str, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(TrackError::Invalid {
+                    name,
+                    expected: "finite and > 0",
+                    value,
+                })
+            }
+        };
+        match *self {
+            Self::Dip {
+                centre,
+                length,
+                depth,
+            } => {
+                finite("dip centre [m]", centre)?;
+                positive("dip length [m]", length)?;
+                positive("dip depth [m]", depth)
+            }
+            Self::SBend {
+                centre,
+                length,
+                amplitude,
+            } => {
+                finite("S-bend centre [m]", centre)?;
+                positive("S-bend length [m]", length)?;
+                finite("S-bend amplitude [m]", amplitude)
+            }
+            Self::GaugeRamp {
+                start,
+                ramp,
+                hold,
+                change,
+            } => {
+                finite("gauge ramp start [m]", start)?;
+                positive("gauge ramp length [m]", ramp)?;
+                if !(hold.is_finite() && hold >= 0.0) {
+                    return Err(TrackError::Invalid {
+                        name: "gauge ramp plateau [m]",
+                        expected: "finite and ≥ 0",
+                        value: hold,
+                    });
+                }
+                finite("gauge change [m]", change)
+            }
+        }
+    }
+}
+
 impl Irregularities {
+    /// Add a discrete defect: a dip to the level, an S-bend to the alignment, a gauge ramp to
+    /// the gauge.
+    ///
+    /// # Errors
+    /// [`TrackError::Invalid`] for a length that is not finite and > 0, a depth that is not
+    /// > 0, a negative plateau or a value that is not finite.
+    pub fn add_defect(&mut self, defect: &Defect) -> Result<()> {
+        defect.check()?;
+        let component = match defect {
+            Defect::Dip { .. } => Component::Level,
+            Defect::SBend { .. } => Component::Alignment,
+            Defect::GaugeRamp { .. } => Component::Gauge,
+        };
+        let (start, step) = (self.start, self.step);
+        for (i, v) in self.component_mut(component).iter_mut().enumerate() {
+            #[allow(clippy::cast_precision_loss)]
+            let s = start + step * i as f64;
+            *v += defect.value_at(s);
+        }
+        Ok(())
+    }
+
+    /// A perfect track: every component zero at n points from `start` [m] every `step` [m].
+    #[must_use]
+    pub fn zero(start: f64, step: f64, n: usize) -> Self {
+        Self {
+            start,
+            step,
+            level: vec![0.0; n],
+            alignment: vec![0.0; n],
+            cross_level: vec![0.0; n],
+            gauge: vec![0.0; n],
+        }
+    }
+
+    /// Measured irregularities from a table with the columns
+    /// `distance,level,alignment,cross_level,gauge` (m), interpolated linearly onto the n points
+    /// from `start` [m] every `step` [m].
+    ///
+    /// # Errors
+    /// [`TrackError::Table`] for a missing column; [`TrackError::Measured`] naming the line of
+    /// a value that is not finite or a distance that does not increase, or a grid reaching
+    /// outside the measured distances.
+    pub fn from_table(
+        table: &raildyn_io::NumericTable,
+        start: f64,
+        step: f64,
+        n: usize,
+    ) -> Result<Self> {
+        let distance = table.column("distance")?;
+        let columns = Component::ALL.map(|c| table.column(c.name()));
+        let mut values = Vec::with_capacity(4);
+        for column in columns {
+            values.push(column?);
+        }
+        let measured = |row: usize, what: String| TrackError::Measured {
+            file: table.file().to_owned(),
+            line: table.line(row).unwrap_or(0),
+            what,
+        };
+        if table.rows() < 2 {
+            return Err(measured(
+                0,
+                "at least two measured points are needed".to_owned(),
+            ));
+        }
+        for row in 0..table.rows() {
+            if !distance[row].is_finite() || values.iter().any(|v| !v[row].is_finite()) {
+                return Err(measured(row, "a value is not finite".to_owned()));
+            }
+            if row > 0 && distance[row] <= distance[row - 1] {
+                return Err(measured(
+                    row,
+                    format!(
+                        "distance {} m does not increase on {} m",
+                        distance[row],
+                        distance[row - 1]
+                    ),
+                ));
+            }
+        }
+        let mut out = Self::zero(start, step, n);
+        if n == 0 {
+            return Ok(out);
+        }
+        let last = out.distance(n - 1);
+        let (first, end) = (distance.first().copied(), distance.last().copied());
+        if !matches!((first, end), (Some(a), Some(b)) if a <= start && b >= last) {
+            return Err(measured(
+                0,
+                format!(
+                    "the measured distances ({} m to {} m) do not cover {start} m to {last} m",
+                    first.unwrap_or(f64::NAN),
+                    end.unwrap_or(f64::NAN)
+                ),
+            ));
+        }
+        let mut j = 0;
+        for i in 0..n {
+            let s = out.distance(i);
+            while j + 2 < distance.len() && distance[j + 1] < s {
+                j += 1;
+            }
+            let t = ((s - distance[j]) / (distance[j + 1] - distance[j])).clamp(0.0, 1.0);
+            for (k, component) in Component::ALL.into_iter().enumerate() {
+                let v = values[k];
+                out.component_mut(component)[i] = v[j] + t * (v[j + 1] - v[j]);
+            }
+        }
+        Ok(out)
+    }
+
     /// The samples of one component.
     #[must_use]
     pub fn component(&self, component: Component) -> &[f64] {
@@ -776,6 +1037,49 @@ mod tests {
             Err(TrackError::Invalid { .. })
         ));
         assert_eq!(steps(0.0, 10_000.0, 0.05).unwrap(), 200_000);
+    }
+
+    #[test]
+    fn defects_have_their_shapes() {
+        let mut t = Irregularities::zero(0.0, 0.5, 401);
+        t.add_defect(&Defect::Dip {
+            centre: 50.0,
+            length: 10.0,
+            depth: 0.01,
+        })
+        .unwrap();
+        t.add_defect(&Defect::SBend {
+            centre: 100.0,
+            length: 20.0,
+            amplitude: 0.004,
+        })
+        .unwrap();
+        t.add_defect(&Defect::GaugeRamp {
+            start: 150.0,
+            ramp: 5.0,
+            hold: 10.0,
+            change: -0.003,
+        })
+        .unwrap();
+        let at = |values: &[f64], s: f64| values[(s / 0.5).round() as usize];
+        assert!((at(&t.level, 50.0) + 0.01).abs() < 1e-15);
+        assert!(at(&t.level, 45.0).abs() < 1e-15 && at(&t.level, 40.0) == 0.0);
+        assert!((at(&t.alignment, 95.0) - 0.004).abs() < 1e-15);
+        assert!((at(&t.alignment, 105.0) + 0.004).abs() < 1e-15);
+        assert!((at(&t.gauge, 152.5) + 0.0015).abs() < 1e-15);
+        assert!((at(&t.gauge, 160.0) + 0.003).abs() < 1e-15);
+        assert!(at(&t.gauge, 171.0) == 0.0);
+        assert!(matches!(
+            t.add_defect(&Defect::Dip {
+                centre: 1.0,
+                length: 0.0,
+                depth: 0.01
+            }),
+            Err(TrackError::Invalid {
+                name: "dip length [m]",
+                ..
+            })
+        ));
     }
 
     #[test]

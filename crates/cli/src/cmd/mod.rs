@@ -12,3 +12,4 @@ pub(crate) mod nadal;
 pub(crate) mod rsm;
 pub(crate) mod scale;
 pub(crate) mod stability;
+pub(crate) mod track;

@@ -10,3 +10,4 @@ mod plots;
 mod rsm;
 mod scale;
 mod stability;
+mod track;
