@@ -8,17 +8,11 @@ fn temp(name: &str) -> PathBuf {
     std::env::temp_dir().join(format!("raildyn-cli-track-{}-{name}", std::process::id()))
 }
 
-fn stderr_of(args: &[&str]) -> String {
-    let out = raildyn(args);
-    assert!(!out.status.success(), "raildyn {args:?} should fail");
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
-
-#[test]
-fn build_writes_the_contracted_csv_and_quality_reads_it() {
-    let (csv, svg) = (temp("erri.csv"), temp("erri.svg"));
+/// `raildyn track build` of the paper's curve with ERRI high, seed 3, into `output`, with
+/// `extra` options; it must succeed.
+fn build_erri(output: &std::path::Path, extra: &[&str]) {
     let layout = fixture("track/freight-curve-r601.toml");
-    let out = raildyn(&[
+    let mut args = vec![
         "track",
         "build",
         "--layout",
@@ -28,15 +22,27 @@ fn build_writes_the_contracted_csv_and_quality_reads_it() {
         "--seed",
         "3",
         "--output",
-        csv.to_str().expect("utf-8"),
-        "--plot",
-        svg.to_str().expect("utf-8"),
-    ]);
+        output.to_str().expect("utf-8"),
+    ];
+    args.extend(extra);
+    let out = raildyn(&args);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+fn stderr_of(args: &[&str]) -> String {
+    let out = raildyn(args);
+    assert!(!out.status.success(), "raildyn {args:?} should fail");
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+#[test]
+fn build_writes_the_contracted_csv_and_quality_reads_it() {
+    let (csv, svg) = (temp("erri.csv"), temp("erri.svg"));
+    build_erri(&csv, &["--plot", svg.to_str().expect("utf-8")]);
     let text = std::fs::read_to_string(&csv).expect("csv written");
     let mut lines = text.lines();
     assert_eq!(
@@ -76,19 +82,7 @@ fn build_writes_the_contracted_csv_and_quality_reads_it() {
     assert!(num(&q["twist"]["max"]) > 0.0);
     // The same seed, the same track.
     let again = temp("again.csv");
-    let out = raildyn(&[
-        "track",
-        "build",
-        "--layout",
-        layout.to_str().expect("utf-8"),
-        "--irregularity",
-        "erri-high",
-        "--seed",
-        "3",
-        "--output",
-        again.to_str().expect("utf-8"),
-    ]);
-    assert!(out.status.success());
+    build_erri(&again, &[]);
     assert_eq!(std::fs::read_to_string(&again).expect("written"), text);
     for f in [csv, svg, again] {
         std::fs::remove_file(f).ok();
