@@ -176,65 +176,52 @@ impl Defect {
     }
 
     fn check(&self) -> Result<()> {
-        let finite = |name: &'static str, value: f64| {
-            if value.is_finite() {
-                Ok(())
-            } else {
-                Err(TrackError::Invalid {
-                    name,
-                    expected: "finite",
-                    value,
-                })
-            }
-        };
-        let positive = |name: &'static str, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(TrackError::Invalid {
-                    name,
-                    expected: "finite and > 0",
-                    value,
-                })
-            }
-        };
-        match *self {
+        /// A rule: what the value must be, in words, and the test.
+        type Rule = (&'static str, fn(f64) -> bool);
+        const FINITE: Rule = ("finite", f64::is_finite);
+        const POSITIVE: Rule = ("finite and > 0", |v| v.is_finite() && v > 0.0);
+        const NON_NEGATIVE: Rule = ("finite and ≥ 0", |v| v.is_finite() && v >= 0.0);
+        let checks: Vec<(&'static str, f64, Rule)> = match *self {
             Self::Dip {
                 centre,
                 length,
                 depth,
-            } => {
-                finite("dip centre [m]", centre)?;
-                positive("dip length [m]", length)?;
-                positive("dip depth [m]", depth)
-            }
+            } => vec![
+                ("dip centre [m]", centre, FINITE),
+                ("dip length [m]", length, POSITIVE),
+                ("dip depth [m]", depth, POSITIVE),
+            ],
             Self::SBend {
                 centre,
                 length,
                 amplitude,
-            } => {
-                finite("S-bend centre [m]", centre)?;
-                positive("S-bend length [m]", length)?;
-                finite("S-bend amplitude [m]", amplitude)
-            }
+            } => vec![
+                ("S-bend centre [m]", centre, FINITE),
+                ("S-bend length [m]", length, POSITIVE),
+                ("S-bend amplitude [m]", amplitude, FINITE),
+            ],
             Self::GaugeRamp {
                 start,
                 ramp,
                 hold,
                 change,
-            } => {
-                finite("gauge ramp start [m]", start)?;
-                positive("gauge ramp length [m]", ramp)?;
-                if !(hold.is_finite() && hold >= 0.0) {
-                    return Err(TrackError::Invalid {
-                        name: "gauge ramp plateau [m]",
-                        expected: "finite and ≥ 0",
-                        value: hold,
-                    });
-                }
-                finite("gauge change [m]", change)
+            } => vec![
+                ("gauge ramp start [m]", start, FINITE),
+                ("gauge ramp length [m]", ramp, POSITIVE),
+                ("gauge ramp plateau [m]", hold, NON_NEGATIVE),
+                ("gauge change [m]", change, FINITE),
+            ],
+        };
+        for (name, value, (expected, ok)) in checks {
+            if !ok(value) {
+                return Err(TrackError::Invalid {
+                    name,
+                    expected,
+                    value,
+                });
             }
         }
+        Ok(())
     }
 }
 
