@@ -665,7 +665,7 @@ pub fn parse(text: &str, file: &str, options: &VehicleOptions) -> Result<Vehicle
             let position = model
                 .wheelsets
                 .iter()
-                .position(|&b| model.bodies[b].name == *name)
+                .position(|&b| model.bodies()[b].name == *name)
                 .ok_or_else(|| {
                     item_error(
                         "assessed_wheelsets".to_owned(),
@@ -1001,7 +1001,7 @@ mod rotational {
                 .unwrap();
                 let bogie = v
                     .model
-                    .bodies
+                    .bodies()
                     .iter()
                     .position(|b| b.name == "bogie-1")
                     .unwrap();

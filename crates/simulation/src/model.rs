@@ -202,10 +202,10 @@ pub struct Contact {
 /// A complete vehicle: bodies, elements, contact.
 #[derive(Debug, Clone)]
 pub struct Model {
-    /// The bodies.
-    pub bodies: Vec<Body>,
-    /// The elements.
-    pub elements: Vec<Element>,
+    /// The bodies (read with [`Model::bodies`]: the evaluation plan is built from them).
+    bodies: Vec<Body>,
+    /// The elements (read with [`Model::elements`]).
+    elements: Vec<Element>,
     /// The contact.
     pub contact: Contact,
     /// Wheelset bodies, leading first (largest x).
@@ -213,9 +213,6 @@ pub struct Model {
     /// Braking torque per wheelset [N·m] (opposes the rolling; the reaction acts on the body
     /// the wheelset's elements join first).
     pub braking_torque: f64,
-    /// Order in which elements are evaluated: every friction element after the elements it
-    /// links to.
-    order: Vec<usize>,
     /// Per element, the offset of its slider states in the state vector (friction only).
     slider_offset: Vec<usize>,
     /// Number of slider states.
@@ -229,6 +226,10 @@ pub struct Model {
     /// The distinct (body i, body j) pairs that elements join, and each element's pair.
     pairs: Vec<(usize, usize)>,
     element_pair: Vec<usize>,
+    /// The elements in evaluation order, compiled to flat records (see [`Compiled`]).
+    compiled: Vec<Compiled>,
+    /// The friction links of every compiled friction element, back to back: (element, c_k).
+    compiled_links: Vec<(usize, f64)>,
 }
 
 /// The track a run sees: the layout's geometry (sampled), irregularities (sampled), speed.
@@ -364,8 +365,8 @@ impl Model {
             });
         }
         wheelsets.sort_by(|&a, &b| bodies[b].position[0].total_cmp(&bodies[a].position[0]));
-        // Friction elements after the elements they link to (links to friction elements are
-        // refused by `check_element`).
+        // The order of evaluation: friction elements after the elements they link to (links to
+        // friction elements are refused by `check_element`).
         let mut order: Vec<usize> = (0..elements.len())
             .filter(|&k| !matches!(elements[k].kind, ElementKind::Friction { .. }))
             .collect();
@@ -397,7 +398,7 @@ impl Model {
             .collect();
         let n = elements.len();
         let mut pairs: Vec<(usize, usize)> = Vec::new();
-        let element_pair = elements
+        let element_pair: Vec<usize> = elements
             .iter()
             .map(|e| {
                 let pair = (e.body_i, e.body_j);
@@ -407,7 +408,7 @@ impl Model {
                 })
             })
             .collect();
-        let prepared = elements
+        let prepared: Vec<Prepared> = elements
             .iter()
             .map(|e| {
                 let (ci, cj) = (bodies[e.body_i].position, bodies[e.body_j].position);
@@ -426,14 +427,30 @@ impl Model {
                 }
             })
             .collect();
+        let mut compiled_links = Vec::new();
+        let compiled = order
+            .iter()
+            .map(|&k| {
+                Compiled::new(
+                    k,
+                    &elements[k],
+                    &prepared[k],
+                    &bodies,
+                    element_pair[k],
+                    slider_offset[k],
+                    &mut compiled_links,
+                )
+            })
+            .collect();
         Ok(Self {
+            compiled,
+            compiled_links,
             prepared,
             bodies,
             elements,
             contact,
             wheelsets,
             braking_torque,
-            order,
             slider_offset,
             sliders,
             brake_reaction,
@@ -441,6 +458,16 @@ impl Model {
             pairs,
             element_pair,
         })
+    }
+
+    /// The bodies.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The elements.
+    pub fn elements(&self) -> &[Element] {
+        &self.elements
     }
 
     /// Length of the state vector: positions and rates of every body, then the sliders.
@@ -518,13 +545,139 @@ impl Model {
             let spacing = self.bodies[bj].position[0] - self.bodies[bi].position[0];
             ws.relative[p] = relative_frame(&ws.frames[bi], &ws.frames[bj], spacing);
         }
-        for &k in &self.order {
-            self.element_forces(k, slider, statics, ws);
+        for c in &self.compiled {
+            self.compiled_forces(c, slider, statics, ws);
         }
         for (w, &b) in self.wheelsets.iter().enumerate() {
             self.wheelset_forces(w, b, track, s, pos, vel, statics, ws)?;
         }
         Ok(())
+    }
+
+    /// Adds a compiled element's forces and moments to its two bodies: the arithmetic of
+    /// [`Model::element_forces`] on flat data, the rate computed only where a kind needs it and
+    /// nothing added for an open stop.
+    #[inline]
+    fn compiled_forces(&self, c: &Compiled, slider: &[f64], statics: bool, ws: &mut Workspace) {
+        let (qi, qj) = (ws.seen_pos[c.bi], ws.seen_pos[c.bj]);
+        let relative = ws.relative[c.pair];
+        let rotation = relative.1;
+        let delta = c.deflection(&qi, &qj, relative);
+        let (force, signal, couple) = match c.fast {
+            Fast::Shear {
+                shear,
+                axial,
+                free_length,
+                unit,
+                length: nominal_length,
+                span,
+            } => {
+                let along = dot(delta, unit);
+                let length = nominal_length - along;
+                let compression = if length < free_length {
+                    axial * (free_length - length)
+                } else {
+                    0.0
+                };
+                let across = sub(delta, scale(unit, along));
+                let f = add(
+                    [shear[0] * across[0], shear[1] * across[1], 0.0],
+                    scale(unit, compression),
+                );
+                let length_vector = sub(span, delta);
+                (f, compression, Some(scale(cross(length_vector, f), -0.5)))
+            }
+            Fast::Stop {
+                axis,
+                clearance,
+                stiffness,
+                preload,
+                smoothing,
+                solid,
+            } => {
+                let d = delta[axis];
+                let positive = stop_force(d - clearance.1, stiffness, preload, smoothing, solid);
+                let negative = stop_force(-clearance.0 - d, stiffness, preload, smoothing, solid);
+                let mut f = [0.0; 3];
+                f[axis] = positive - negative;
+                ws.signals[c.k] = positive + negative;
+                if f[axis] == 0.0 {
+                    return;
+                }
+                (f, positive + negative, None)
+            }
+            Fast::Friction {
+                axes,
+                n,
+                friction,
+                normal,
+                stick,
+                links,
+                offset,
+            } => {
+                let load = normal
+                    + self.compiled_links[links.0..links.1]
+                        .iter()
+                        .map(|&(l, cl)| cl * (ws.signals[l] - self.static_signals[l]))
+                        .sum::<f64>();
+                let law = StickSlip {
+                    stick,
+                    limit: friction * load.max(0.0),
+                };
+                let mut f = [0.0; 3];
+                if !statics {
+                    let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
+                    let vri = add([vi[0], vi[1], vi[2]], cross([vi[3], vi[4], vi[5]], c.ai));
+                    let vrj = add([vj[0], vj[1], vj[2]], cross([vj[3], vj[4], vj[5]], c.aj));
+                    let rate = sub(add(vrj, cross(rotation, vrj)), vri);
+                    let mut u = [0.0; 2];
+                    let mut z = [0.0; 2];
+                    let mut du = [0.0; 2];
+                    for m in 0..n {
+                        u[m] = delta[axes[m]];
+                        z[m] = slider[offset + m];
+                        du[m] = rate[axes[m]];
+                    }
+                    let force = law.force(u, z, n);
+                    for m in 0..n {
+                        f[axes[m]] = force[m];
+                    }
+                    let dz = law.slider_rate(u, z, du, n);
+                    ws.slider_rates[offset..offset + n].copy_from_slice(&dz[..n]);
+                }
+                let size = norm(f);
+                ws.signals[c.k] = size;
+                if size == 0.0 {
+                    return;
+                }
+                (f, size, None)
+            }
+            Fast::Other => {
+                self.element_forces(c.k, slider, statics, ws);
+                return;
+            }
+        };
+        ws.signals[c.k] = signal;
+        let fj = sub(cross(rotation, force), force);
+        let sides = [
+            (c.bi, c.wheelset_i, qi, c.ai, force),
+            (c.bj, c.wheelset_j, qj, c.aj, fj),
+        ];
+        match couple {
+            Some(couple) => {
+                let couple_j = sub(couple, cross(rotation, couple));
+                for ((b, wheelset, q, a, f), cp) in sides.into_iter().zip([couple, couple_j]) {
+                    let m = add(cross(add(a, cross([q[3], q[4], q[5]], a)), f), cp);
+                    apply(&mut ws.forces[b], f, m, wheelset);
+                }
+            }
+            None => {
+                for (b, wheelset, q, a, f) in sides {
+                    let m = cross(add(a, cross([q[3], q[4], q[5]], a)), f);
+                    apply(&mut ws.forces[b], f, m, wheelset);
+                }
+            }
+        }
     }
 
     /// Adds element `k`'s forces and moments to its two bodies.
@@ -902,30 +1055,198 @@ impl Model {
         }
         let nb = self.bodies.len();
         let (head, slider) = state.split_at_mut(2 * DOF * nb);
-        let (pos, vel) = head.split_at(DOF * nb);
-        let (seen_pos, seen_vel) = self.seen(pos, vel);
-        for (k, e) in self.elements.iter().enumerate() {
-            if let ElementKind::Friction {
+        let pos = &head[..DOF * nb];
+        for c in &self.compiled {
+            let Fast::Friction {
                 axes,
+                n,
                 friction,
                 normal,
                 stick,
                 links,
-            } = &e.kind
-            {
-                let law = self.stick_slip(*friction, *normal, *stick, links, ws);
-                let (delta, _) = self.kinematics(k, &seen_pos, &seen_vel, ws);
-                let offset = self.slider_offset[k];
-                let (u, z) = law.gather(axes, &delta, &slider[offset..]);
-                let projected = law.project(u, z, axes.len());
-                slider[offset..offset + axes.len()].copy_from_slice(&projected[..axes.len()]);
+                offset,
+            } = c.fast
+            else {
+                continue;
+            };
+            let load = normal
+                + self.compiled_links[links.0..links.1]
+                    .iter()
+                    .map(|&(l, cl)| cl * (ws.signals[l] - self.static_signals[l]))
+                    .sum::<f64>();
+            let law = StickSlip {
+                stick,
+                limit: friction * load.max(0.0),
+            };
+            let qi = body_state(pos, c.bi, c.wheelset_i);
+            let qj = body_state(pos, c.bj, c.wheelset_j);
+            let delta = c.deflection(&qi, &qj, ws.relative[c.pair]);
+            let mut u = [0.0; 2];
+            let mut z = [0.0; 2];
+            for m in 0..n {
+                u[m] = delta[axes[m]];
+                z[m] = slider[offset + m];
             }
+            let projected = law.project(u, z, n);
+            slider[offset..offset + n].copy_from_slice(&projected[..n]);
         }
     }
 
     /// The signals of the last evaluation (element k's axial, stop or friction force) [N].
     pub fn signals<'a>(&self, ws: &'a Workspace) -> &'a [f64] {
         &ws.signals
+    }
+}
+
+/// An element compiled for the right-hand side: its bodies, pair and geometry inline, and the
+/// parameters of the kinds that a wagon has by the dozen (shear springs, stops, friction) in
+/// flat form, so that one evaluation walks one array with no look-ups. The arithmetic is that of
+/// [`Model::element_forces`] operation for operation (the same bits); the other kinds go through it.
+#[derive(Debug, Clone, Copy)]
+struct Compiled {
+    /// Element index.
+    k: usize,
+    bi: usize,
+    bj: usize,
+    /// Index of (bi, bj) in the model's pairs.
+    pair: usize,
+    wheelset_i: bool,
+    wheelset_j: bool,
+    /// Attachments relative to the centres of gravity, and body j's in its frame [m].
+    ai: [f64; 3],
+    aj: [f64; 3],
+    pj: [f64; 3],
+    fast: Fast,
+}
+
+/// The kind-specific part of a [`Compiled`] element.
+#[derive(Debug, Clone, Copy)]
+enum Fast {
+    Shear {
+        shear: [f64; 2],
+        axial: f64,
+        free_length: f64,
+        unit: [f64; 3],
+        length: f64,
+        /// P_i − P_j at the nominal geometry [m].
+        span: [f64; 3],
+    },
+    Stop {
+        axis: usize,
+        clearance: (f64, f64),
+        stiffness: f64,
+        preload: f64,
+        smoothing: f64,
+        solid: Option<(f64, f64)>,
+    },
+    Friction {
+        axes: [usize; 2],
+        n: usize,
+        friction: f64,
+        normal: f64,
+        stick: f64,
+        /// Range of its links in the model's flat list.
+        links: (usize, usize),
+        offset: usize,
+    },
+    /// Any other kind: evaluated by [`Model::element_forces`].
+    Other,
+}
+
+impl Compiled {
+    /// The deflection δ in frame i from the bodies' seen displacements and the pair's relative
+    /// frame (offset, rotation): the formula of [`Model::kinematics`], operation for operation.
+    #[inline]
+    fn deflection(
+        &self,
+        qi: &[f64; DOF],
+        qj: &[f64; DOF],
+        (offset, rotation): ([f64; 3], [f64; 3]),
+    ) -> [f64; 3] {
+        let turn_j = cross([qj[3], qj[4], qj[5]], self.aj);
+        let turn_i = cross([qi[3], qi[4], qi[5]], self.ai);
+        let moved_j = add([qj[0], qj[1], qj[2]], turn_j);
+        let rj = add(self.pj, moved_j);
+        add(
+            add(offset, sub(moved_j, add([qi[0], qi[1], qi[2]], turn_i))),
+            cross(rotation, rj),
+        )
+    }
+
+    fn new(
+        k: usize,
+        e: &Element,
+        g: &Prepared,
+        bodies: &[Body],
+        pair: usize,
+        offset: usize,
+        links_out: &mut Vec<(usize, f64)>,
+    ) -> Self {
+        let fast = match &e.kind {
+            ElementKind::ShearSpring {
+                shear,
+                axial,
+                free_length,
+            } => Fast::Shear {
+                shear: *shear,
+                axial: *axial,
+                free_length: *free_length,
+                unit: g.unit,
+                length: g.length,
+                span: sub(e.at_i, e.at_j),
+            },
+            ElementKind::Bumpstop {
+                axis,
+                clearance,
+                stiffness,
+                preload,
+                smoothing,
+                solid,
+            } => Fast::Stop {
+                axis: axis.index(),
+                clearance: *clearance,
+                stiffness: *stiffness,
+                preload: *preload,
+                smoothing: *smoothing,
+                solid: *solid,
+            },
+            ElementKind::Friction {
+                axes,
+                friction,
+                normal,
+                stick,
+                links,
+            } if axes.len() <= 2 => {
+                let from = links_out.len();
+                links_out.extend_from_slice(links);
+                let mut a = [0; 2];
+                for (m, ax) in axes.iter().enumerate() {
+                    a[m] = ax.index();
+                }
+                Fast::Friction {
+                    axes: a,
+                    n: axes.len(),
+                    friction: *friction,
+                    normal: *normal,
+                    stick: *stick,
+                    links: (from, links_out.len()),
+                    offset,
+                }
+            }
+            _ => Fast::Other,
+        };
+        Self {
+            k,
+            bi: e.body_i,
+            bj: e.body_j,
+            pair,
+            wheelset_i: bodies[e.body_i].wheelset,
+            wheelset_j: bodies[e.body_j].wheelset,
+            ai: g.ai,
+            aj: g.aj,
+            pj: g.pj,
+            fast,
+        }
     }
 }
 
@@ -1240,6 +1561,19 @@ fn check_element(
         }
     }
     Ok(())
+}
+
+/// Adds a force and its moment to a body's totals; a wheelset's spin slot takes no moment (the
+/// axleboxes do not spin).
+#[inline]
+fn apply(total: &mut [f64; DOF], f: [f64; 3], m: [f64; 3], wheelset: bool) {
+    for axis in 0..3 {
+        total[axis] += f[axis];
+        total[3 + axis] += m[axis];
+    }
+    if wheelset {
+        total[4] -= m[1];
+    }
 }
 
 fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {

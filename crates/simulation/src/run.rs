@@ -65,7 +65,7 @@ fn straight(length: f64) -> Result<Layout> {
 /// [`SimulationError::Statics`] if Newton's method stalls or does not converge.
 pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
     let reach = model
-        .bodies
+        .bodies()
         .iter()
         .map(|b| b.position[0].abs())
         .fold(0.0, f64::max);
@@ -78,7 +78,7 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
         fade_in: None,
     };
     let s = reach + 5.0;
-    let nb = model.bodies.len();
+    let nb = model.bodies().len();
     let mut ws = model.workspace();
     let mut state = vec![0.0; model.state_len()];
     // Start: every body lowered by the Hertz approach under the mean wheel load.
@@ -106,7 +106,7 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
     // a solution; its force at the solution is below the tolerance.
     let unknowns: Vec<usize> = (0..nb)
         .flat_map(|b| {
-            let wheelset = model.bodies[b].wheelset;
+            let wheelset = model.bodies()[b].wheelset;
             (0..DOF)
                 .filter(move |&a| !(wheelset && (a == 1 || a == 4)))
                 .map(move |a| DOF * b + a)
@@ -335,7 +335,7 @@ pub fn simulate<E>(
     let mut steps = 0;
     let mut samples = 0;
     let mut previous: Option<(f64, Vec<[WheelForces; 2]>, Vec<f64>)> = None;
-    let npos = DOF * model.bodies.len();
+    let npos = DOF * model.bodies().len();
     let sample_time = |k: usize| {
         #[allow(clippy::cast_precision_loss)]
         let tk = k as f64 / sample_rate;
@@ -427,9 +427,9 @@ pub fn simulate<E>(
         t += h;
         steps += 1;
         if let Some(i) = y.iter().position(|v| !v.is_finite()) {
-            let b = (i / DOF) % model.bodies.len().max(1);
-            let name = if i < 2 * DOF * model.bodies.len() {
-                model.bodies[b].name.clone()
+            let b = (i / DOF) % model.bodies().len().max(1);
+            let name = if i < 2 * DOF * model.bodies().len() {
+                model.bodies()[b].name.clone()
             } else {
                 "friction slider".to_owned()
             };

@@ -53,7 +53,7 @@ impl Solution {
     fn signal(&self, v: &Vehicle, name: &str) -> f64 {
         let k = v
             .model
-            .elements
+            .elements()
             .iter()
             .position(|e| e.name == name)
             .unwrap_or_else(|| panic!("no element {name}"));
@@ -66,7 +66,7 @@ type Solver = fn(&mut Vehicle) -> Result<Solution, String>;
 /// The crate's static equilibrium.
 fn crate_statics(v: &mut Vehicle) -> Result<Solution, String> {
     let s = static_equilibrium(&mut v.model).map_err(|e| e.to_string())?;
-    let nb = v.model.bodies.len();
+    let nb = v.model.bodies().len();
     Ok(Solution {
         q: s.wheels.iter().map(|[l, r]| [l.q, r.q]).collect(),
         positions: s.state[..DOF * nb].to_vec(),
@@ -87,11 +87,11 @@ fn mass_is_that_of_appendix_a() {
     let m = v.model.total_mass();
     assert!((m / MASS - 1.0).abs() < 1e-6, "{m}");
     // 7 bodies: body (+ coils), 2 frames (+ side-bearer caps), 4 wheelsets; 117 elements.
-    assert_eq!(v.model.bodies.len(), 7);
+    assert_eq!(v.model.bodies().len(), 7);
     assert_eq!(v.model.wheelsets.len(), 4);
-    assert_eq!(v.model.elements.len(), 117);
+    assert_eq!(v.model.elements().len(), 117);
     // The merged body: 61 860 kg at h 2.043 m (research note §0).
-    let body = &v.model.bodies[0];
+    let body = &v.model.bodies()[0];
     assert!(
         (body.mass - 61_860.0).abs() < 1e-9 && (body.position[2] - 2.0428).abs() < 1e-3,
         "{body:?}"
@@ -202,7 +202,12 @@ fn static_element_forces_match_appendix_a() {
     // Every pusher pushes its axlebox towards its bogie's centre (x = ±3.5 m): the sign of each
     // pusher's clearance side.
     let x = |name: &str| {
-        let b = v.model.bodies.iter().position(|b| b.name == name).unwrap();
+        let b = v
+            .model
+            .bodies()
+            .iter()
+            .position(|b| b.name == name)
+            .unwrap();
         solved.positions[DOF * b]
     };
     for (ws, frame, towards) in [
@@ -403,7 +408,7 @@ fn pair_has_the_assessed_wagon_trailing() {
         .model
         .wheelsets
         .iter()
-        .map(|&b| v.model.bodies[b].name.as_str())
+        .map(|&b| v.model.bodies()[b].name.as_str())
         .collect();
     assert_eq!(
         names,
@@ -458,8 +463,9 @@ fn pair_has_the_assessed_wagon_trailing() {
             (lead2[k] - lead[k]) / 1e3,
             (trail2[k] - trail[k]) / 1e3
         );
-        // The stand-in coupling has no vertical stiffness: the leading wagon notices only the
-        // pitch moment of its longitudinal force (1.04 m below the bodies' centres of gravity).
+        // The buffers and the coupling act along x (their heads' friction is left out of the
+        // statics): the leading wagon notices only the pitch moment of their longitudinal
+        // forces (0.54 m below the bodies' centres of gravity).
         assert!(
             (lead2[k] - lead[k]).abs() < 1e-3 * Q0,
             "lead W{}: {} vs {}",
@@ -476,4 +482,79 @@ fn pair_has_the_assessed_wagon_trailing() {
         s2.total(),
         s.total()
     );
+}
+
+/// The buffers and the screw coupling of the two-wagon train: at rest each buffer carries half
+/// the coupling's pretension (5 kN each, 10 kN in the coupling: no net force between the
+/// wagons); a yaw ψ of the trailing body moves its buffer heads by ∓0.875·ψ along x, so the
+/// left buffer unloads and the right one loads by k·0.875·ψ (k = 1 000 kN/m) while the coupling
+/// on the centre line keeps its force: the couple that resists the bodies' relative yaw.
+/// Tolerance 1 mN (1e-7 of the coupling's force): the stops' ramps are exact beyond their
+/// 0.1 mm smoothing band and the attachments' motion is linear in the small rotation, so only
+/// rounding and the static solution's residual remain.
+#[test]
+fn pair_buffers_resist_relative_yaw() {
+    use raildyn_simulation::geometry::{KNOT_SPACING, TrackGeometry};
+    use raildyn_simulation::model::TrackInput;
+    use raildyn_track::{Element as TrackElement, Layout};
+    let (v, s) = load(
+        "shimms-y21-pair.toml",
+        &VehicleOptions::default(),
+        crate_statics,
+    );
+    for (name, expected) in [
+        ("buffer L", 5e3),
+        ("buffer R", 5e3),
+        ("screw coupling", 10e3),
+    ] {
+        let f = s.signal(&v, name);
+        assert!((f - expected).abs() < 1e-3, "{name}: {f} N");
+    }
+    let model = &v.model;
+    let layout = Layout::new(
+        "straight",
+        1.668,
+        1.735,
+        &[TrackElement::Tangent { length: 60.0 }],
+    )
+    .expect("layout");
+    let geometry = TrackGeometry::new(&layout, KNOT_SPACING).expect("geometry");
+    let track = TrackInput {
+        geometry: &geometry,
+        irregularities: None,
+        speed: 0.0,
+        fade_in: None,
+    };
+    let body = model
+        .bodies()
+        .iter()
+        .position(|b| b.name == "body")
+        .expect("trailing body");
+    let psi = 1e-3;
+    let mut state = vec![0.0; model.state_len()];
+    let nb = model.bodies().len();
+    state[..DOF * nb].copy_from_slice(&s.positions);
+    state[DOF * body + 5] += psi;
+    let mut ws = model.workspace();
+    model
+        .forces(&track, 30.0, &state, true, &mut ws)
+        .expect("forces");
+    let signal = |name: &str| {
+        let k = model
+            .elements()
+            .iter()
+            .position(|e| e.name == name)
+            .expect("element");
+        model.signals(&ws)[k]
+    };
+    let change = 1e6 * 0.875 * psi;
+    for (name, expected) in [
+        ("buffer L", 5e3 - change),
+        ("buffer R", 5e3 + change),
+        ("screw coupling", 10e3),
+    ] {
+        let f = signal(name);
+        eprintln!("yaw {psi} rad: {name} {f:.3} N (expected {expected:.3})");
+        assert!((f - expected).abs() < 1e-3, "{name}: {f} N vs {expected}");
+    }
 }

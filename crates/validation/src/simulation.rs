@@ -49,7 +49,7 @@ pub(super) fn statics(c: &StaticsCase) -> Result<f64, String> {
                 .ok_or("element_force_kn needs element")?;
             let k = v
                 .model
-                .elements
+                .elements()
                 .iter()
                 .position(|e| e.name == name)
                 .ok_or_else(|| format!("no element '{name}' in {}", c.vehicle))?;

@@ -260,7 +260,7 @@ fn run_command(a: &RunArgs) -> Result<String> {
         .ok_or_else(|| anyhow!("--output: a forces file is needed"))?;
     let statics = static_equilibrium(&mut v.model)?;
     // The vehicle's reference point runs so that every body stays on the layout.
-    let xs: Vec<f64> = v.model.bodies.iter().map(|b| b.position[0]).collect();
+    let xs: Vec<f64> = v.model.bodies().iter().map(|b| b.position[0]).collect();
     let (front, rear) = (
         xs.iter().copied().fold(f64::MIN, f64::max),
         xs.iter().copied().fold(f64::MAX, f64::min),
@@ -318,7 +318,7 @@ fn run_command(a: &RunArgs) -> Result<String> {
                 .with_context(|| format!("--states: cannot write {}", path.display()))?;
             let mut w = std::io::BufWriter::new(file);
             let mut header = String::from("time,distance");
-            for b in &v.model.bodies {
+            for b in v.model.bodies() {
                 for q in ["x", "y", "z", "roll", "pitch", "yaw"] {
                     header += &format!(",{}_{q}", b.name);
                 }
