@@ -26,6 +26,7 @@ const PHYSICS: &[&str] = &[
     "raildyn-scaling",
     "raildyn-doe-rsm",
     "raildyn-criteria",
+    "raildyn-study",
 ];
 
 /// The foundation crate every package may depend on: CSV tables and number formatting.
@@ -46,6 +47,15 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("raildyn-track", &[]),
     ("raildyn-vehicle", &["raildyn-contact"]),
     ("raildyn-simulation", &["raildyn-contact", "raildyn-track"]),
+    (
+        "raildyn-study",
+        &[
+            "raildyn-simulation",
+            "raildyn-criteria",
+            "raildyn-doe-rsm",
+            "raildyn-track",
+        ],
+    ),
     ("raildyn", PHYSICS),
     ("raildyn-validation", &[]),
     ("raildyn-cli", &[]),
@@ -63,6 +73,7 @@ const MEMBERS: &[(&str, &str)] = &[
     ("crates/raildyn", "raildyn"),
     ("crates/scaling", "raildyn-scaling"),
     ("crates/simulation", "raildyn-simulation"),
+    ("crates/study", "raildyn-study"),
     ("crates/track", "raildyn-track"),
     ("crates/validation", "raildyn-validation"),
     ("crates/vehicle", "raildyn-vehicle"),

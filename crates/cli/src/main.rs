@@ -44,6 +44,8 @@ enum Command {
     Track(cmd::track::TrackArgs),
     /// Time-domain wagon–track simulation: every wheel's Y and Q; `simulate static`: wheel loads.
     Simulate(cmd::simulate::SimulateArgs),
+    /// The derailment study end to end: plan, run (resumable; Slurm arrays), status, collect.
+    Study(cmd::study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -62,6 +64,7 @@ fn main() -> ExitCode {
         Command::Filter(args) => cmd::filter::run(&args),
         Command::Track(args) => cmd::track::run(&args),
         Command::Simulate(args) => cmd::simulate::run(&args),
+        Command::Study(args) => cmd::study::run(&args),
     };
     match outcome {
         Ok(text) => {

@@ -13,4 +13,5 @@ pub(crate) mod rsm;
 pub(crate) mod scale;
 pub(crate) mod simulate;
 pub(crate) mod stability;
+pub(crate) mod study;
 pub(crate) mod track;

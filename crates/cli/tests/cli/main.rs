@@ -11,4 +11,5 @@ mod rsm;
 mod scale;
 mod simulate;
 mod stability;
+mod study;
 mod track;
