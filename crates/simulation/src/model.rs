@@ -555,7 +555,7 @@ impl Model {
     }
 
     /// Adds a compiled element's forces and moments to its two bodies: the arithmetic of
-    /// [`Model::element_forces`] on flat data, the rate computed only where a kind needs it and
+    /// the general formulas on flat data, the rate computed only where a kind needs it and
     /// nothing added for an open stop.
     #[inline]
     fn compiled_forces(&self, c: &Compiled, slider: &[f64], statics: bool, ws: &mut Workspace) {
@@ -615,45 +615,95 @@ impl Model {
                 links,
                 offset,
             } => {
-                let load = normal
-                    + self.compiled_links[links.0..links.1]
-                        .iter()
-                        .map(|&(l, cl)| cl * (ws.signals[l] - self.static_signals[l]))
-                        .sum::<f64>();
-                let law = StickSlip {
+                let law = self.stick_slip(
+                    friction,
+                    normal,
                     stick,
-                    limit: friction * load.max(0.0),
-                };
+                    &self.compiled_links[links.0..links.1],
+                    ws,
+                );
                 let mut f = [0.0; 3];
                 if !statics {
                     let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
                     let vri = add([vi[0], vi[1], vi[2]], cross([vi[3], vi[4], vi[5]], c.ai));
                     let vrj = add([vj[0], vj[1], vj[2]], cross([vj[3], vj[4], vj[5]], c.aj));
                     let rate = sub(add(vrj, cross(rotation, vrj)), vri);
-                    let mut u = [0.0; 2];
-                    let mut z = [0.0; 2];
-                    let mut du = [0.0; 2];
-                    for m in 0..n {
-                        u[m] = delta[axes[m]];
-                        z[m] = slider[offset + m];
-                        du[m] = rate[axes[m]];
+                    if n == 1 {
+                        // `StickSlip::force` and `slider_rate` on one axis: the trial force's
+                        // size √(t² + 0²) is |t| bit for bit (IEEE square root of a square).
+                        let a = axes[0];
+                        let (u, z, du) = (delta[a], slider[offset], rate[a]);
+                        let t = law.stick * (u - z);
+                        let size = t.abs();
+                        f[a] = if size > law.limit && size > 0.0 {
+                            t * (law.limit / size)
+                        } else {
+                            t
+                        };
+                        ws.slider_rates[offset] =
+                            if size >= law.limit && (size == 0.0 || t * du >= 0.0) {
+                                du
+                            } else {
+                                0.0
+                            };
+                    } else {
+                        let mut u = [0.0; 2];
+                        let mut z = [0.0; 2];
+                        let mut du = [0.0; 2];
+                        for m in 0..n {
+                            u[m] = delta[axes[m]];
+                            z[m] = slider[offset + m];
+                            du[m] = rate[axes[m]];
+                        }
+                        let force = law.force(u, z, n);
+                        for m in 0..n {
+                            f[axes[m]] = force[m];
+                        }
+                        let dz = law.slider_rate(u, z, du, n);
+                        ws.slider_rates[offset..offset + n].copy_from_slice(&dz[..n]);
                     }
-                    let force = law.force(u, z, n);
-                    for m in 0..n {
-                        f[axes[m]] = force[m];
-                    }
-                    let dz = law.slider_rate(u, z, du, n);
-                    ws.slider_rates[offset..offset + n].copy_from_slice(&dz[..n]);
                 }
-                let size = norm(f);
+                let size = if n == 1 { f[axes[0]].abs() } else { norm(f) };
                 ws.signals[c.k] = size;
                 if size == 0.0 {
                     return;
                 }
                 (f, size, None)
             }
-            Fast::Other => {
-                self.element_forces(c.k, slider, statics, ws);
+            Fast::Spring {
+                stiffness,
+                damping,
+                preload,
+            } => {
+                let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
+                let vri = add([vi[0], vi[1], vi[2]], cross([vi[3], vi[4], vi[5]], c.ai));
+                let vrj = add([vj[0], vj[1], vj[2]], cross([vj[3], vj[4], vj[5]], c.aj));
+                let rate = sub(add(vrj, cross(rotation, vrj)), vri);
+                let f: [f64; 3] = std::array::from_fn(|a| {
+                    stiffness[a] * delta[a] + damping[a] * rate[a] + preload[a]
+                });
+                (f, f[2], None)
+            }
+            Fast::Rotational { stiffness, damping } => {
+                let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
+                let phi: [f64; 3] = std::array::from_fn(|a| qj[3 + a] + rotation[a] - qi[3 + a]);
+                let rate: [f64; 3] = std::array::from_fn(|a| vj[3 + a] - vi[3 + a]);
+                let m: [f64; 3] =
+                    std::array::from_fn(|a| stiffness[a] * phi[a] + damping[a] * rate[a]);
+                let mj = sub(cross(rotation, m), m);
+                for (b, wheelset, moment) in [(c.bi, c.wheelset_i, m), (c.bj, c.wheelset_j, mj)] {
+                    apply(&mut ws.forces[b], [0.0; 3], moment, wheelset);
+                }
+                ws.signals[c.k] = m[2];
+                return;
+            }
+            Fast::Anchor { stiffness, damping } => {
+                // Body i's x against its frame: the force on i is −k·x − c·ẋ (the point stays,
+                // the body moves).
+                let vi = ws.seen_vel[c.bi];
+                let f = -stiffness * qi[0] - damping * vi[0];
+                ws.forces[c.bi][0] += f;
+                ws.signals[c.k] = f;
                 return;
             }
         };
@@ -676,148 +726,6 @@ impl Model {
                     let m = cross(add(a, cross([q[3], q[4], q[5]], a)), f);
                     apply(&mut ws.forces[b], f, m, wheelset);
                 }
-            }
-        }
-    }
-
-    /// Adds element `k`'s forces and moments to its two bodies.
-    #[allow(clippy::too_many_arguments)]
-    fn element_forces(&self, k: usize, slider: &[f64], statics: bool, ws: &mut Workspace) {
-        let e = &self.elements[k];
-        let (bi, bj) = (e.body_i, e.body_j);
-        let (body_i, body_j) = (&self.bodies[bi], &self.bodies[bj]);
-        let (qi, qj, vi) = (ws.seen_pos[bi], ws.seen_pos[bj], ws.seen_vel[bi]);
-        let (delta, rate) = self.kinematics(k, &ws.seen_pos, &ws.seen_vel, ws);
-        let g = &self.prepared[k];
-        let (ai, aj) = (g.ai, g.aj);
-        let rotation = ws.relative[self.element_pair[k]].1;
-        // Force on body i, in frame i, and the element's signal.
-        let (force, signal, couple) = match &e.kind {
-            ElementKind::SpringDamper {
-                stiffness,
-                damping,
-                preload,
-            } => {
-                let f: [f64; 3] = std::array::from_fn(|a| {
-                    stiffness[a] * delta[a] + damping[a] * rate[a] + preload[a]
-                });
-                (f, f[2], [0.0; 3])
-            }
-            ElementKind::ShearSpring {
-                shear,
-                axial,
-                free_length,
-            } => {
-                // Axis from P_j to P_i; length along it.
-                let (unit, nominal_length) = (g.unit, g.length);
-                let along = dot(delta, unit);
-                let length = nominal_length - along;
-                let compression = if length < *free_length {
-                    axial * (free_length - length)
-                } else {
-                    0.0
-                };
-                let across = sub(delta, scale(unit, along));
-                // Shear across the axis (for a vertical axis: x and y), compression along it.
-                let f = add(
-                    [shear[0] * across[0], shear[1] * across[1], 0.0],
-                    scale(unit, compression),
-                );
-                // The spring carries the end couple that keeps it in equilibrium under two
-                // parallel, offset end forces: −½·L×F on each body (L from P_j to P_i).
-                let length_vector = sub(sub(e.at_i, e.at_j), delta);
-                (f, compression, scale(cross(length_vector, f), -0.5))
-            }
-            ElementKind::Bumpstop {
-                axis,
-                clearance,
-                stiffness,
-                preload,
-                smoothing,
-                solid,
-            } => {
-                let a = axis.index();
-                let d = delta[a];
-                // A deflection d > c₊ means j moved +a relative to i into the stop: i is pushed
-                // +a, j back −a (and the other way beyond −c₋).
-                let positive =
-                    stop_force(d - clearance.1, *stiffness, *preload, *smoothing, *solid);
-                let negative =
-                    stop_force(-clearance.0 - d, *stiffness, *preload, *smoothing, *solid);
-                let mut f = [0.0; 3];
-                f[a] = positive - negative;
-                (f, positive + negative, [0.0; 3])
-            }
-            ElementKind::Friction {
-                axes,
-                friction,
-                normal,
-                stick,
-                links,
-            } => {
-                let law = self.stick_slip(*friction, *normal, *stick, links, ws);
-                let offset = self.slider_offset[k];
-                let mut f = [0.0; 3];
-                if !statics {
-                    let (u, z) = law.gather(axes, &delta, &slider[offset..]);
-                    let force = law.force(u, z, axes.len());
-                    for (m, ax) in axes.iter().enumerate() {
-                        f[ax.index()] = force[m];
-                    }
-                    // The sliders' rates, for `rates`, while the deflection is at hand.
-                    let (du, _) = law.gather(axes, &rate, &slider[offset..]);
-                    let dz = law.slider_rate(u, z, du, axes.len());
-                    ws.slider_rates[offset..offset + axes.len()].copy_from_slice(&dz[..axes.len()]);
-                }
-                let size = norm(f);
-                (f, size, [0.0; 3])
-            }
-            ElementKind::Rotational { stiffness, damping } => {
-                let vj = ws.seen_vel[bj];
-                let phi: [f64; 3] = std::array::from_fn(|a| qj[3 + a] + rotation[a] - qi[3 + a]);
-                let rate: [f64; 3] = std::array::from_fn(|a| vj[3 + a] - vi[3 + a]);
-                let m: [f64; 3] =
-                    std::array::from_fn(|a| stiffness[a] * phi[a] + damping[a] * rate[a]);
-                let mj = sub(cross(rotation, m), m);
-                for (b, body, moment) in [(bi, body_i, m), (bj, body_j, mj)] {
-                    let total = &mut ws.forces[b];
-                    for a in 0..3 {
-                        total[3 + a] += moment[a];
-                    }
-                    if body.wheelset {
-                        total[4] -= moment[1];
-                    }
-                }
-                ws.signals[k] = m[2];
-                return;
-            }
-            ElementKind::Anchor { stiffness, damping } => {
-                // Body i's x against its frame: the force on i is −k·x − c·ẋ. Written as the
-                // force on i of a deflection −x (the point stays, the body moves).
-                let f = [-stiffness * qi[0] - damping * vi[0], 0.0, 0.0];
-                let fi = &mut ws.forces[bi];
-                fi[0] += f[0];
-                ws.signals[k] = f[0];
-                return;
-            }
-        };
-        ws.signals[k] = signal;
-        // On body i: F and the moment of its lever (plus the couple); on body j: −F, into
-        // frame j. A wheelset's spin takes none of it (the axleboxes do not spin).
-        let fj = sub(cross(rotation, force), force);
-        let couple_j = sub(couple, cross(rotation, couple));
-        for (b, body, q, a, f, c) in [
-            (bi, body_i, qi, ai, force, couple),
-            (bj, body_j, qj, aj, fj, couple_j),
-        ] {
-            let m = add(cross(add(a, cross([q[3], q[4], q[5]], a)), f), c);
-            let total = &mut ws.forces[b];
-            for axis in 0..3 {
-                total[axis] += f[axis];
-                total[3 + axis] += m[axis];
-            }
-            if body.wheelset {
-                total[4] -= m[1];
             }
         }
     }
@@ -1069,15 +977,13 @@ impl Model {
             else {
                 continue;
             };
-            let load = normal
-                + self.compiled_links[links.0..links.1]
-                    .iter()
-                    .map(|&(l, cl)| cl * (ws.signals[l] - self.static_signals[l]))
-                    .sum::<f64>();
-            let law = StickSlip {
+            let law = self.stick_slip(
+                friction,
+                normal,
                 stick,
-                limit: friction * load.max(0.0),
-            };
+                &self.compiled_links[links.0..links.1],
+                ws,
+            );
             let qi = body_state(pos, c.bi, c.wheelset_i);
             let qj = body_state(pos, c.bj, c.wheelset_j);
             let delta = c.deflection(&qi, &qj, ws.relative[c.pair]);
@@ -1149,8 +1055,19 @@ enum Fast {
         links: (usize, usize),
         offset: usize,
     },
-    /// Any other kind: evaluated by [`Model::element_forces`].
-    Other,
+    Spring {
+        stiffness: [f64; 3],
+        damping: [f64; 3],
+        preload: [f64; 3],
+    },
+    Rotational {
+        stiffness: [f64; 3],
+        damping: [f64; 3],
+    },
+    Anchor {
+        stiffness: f64,
+        damping: f64,
+    },
 }
 
 impl Compiled {
@@ -1233,7 +1150,28 @@ impl Compiled {
                     offset,
                 }
             }
-            _ => Fast::Other,
+            ElementKind::SpringDamper {
+                stiffness,
+                damping,
+                preload,
+            } => Fast::Spring {
+                stiffness: *stiffness,
+                damping: *damping,
+                preload: *preload,
+            },
+            ElementKind::Rotational { stiffness, damping } => Fast::Rotational {
+                stiffness: *stiffness,
+                damping: *damping,
+            },
+            ElementKind::Anchor { stiffness, damping } => Fast::Anchor {
+                stiffness: *stiffness,
+                damping: *damping,
+            },
+            // Refused by `check_element`; evaluated as a free element.
+            ElementKind::Friction { .. } => Fast::Anchor {
+                stiffness: 0.0,
+                damping: 0.0,
+            },
         };
         Self {
             k,
@@ -1273,17 +1211,6 @@ pub struct StickSlip {
 }
 
 impl StickSlip {
-    /// The element's deflection along its axes and the sliders.
-    fn gather(&self, axes: &[Axis], delta: &[f64; 3], slider: &[f64]) -> ([f64; 2], [f64; 2]) {
-        let mut u = [0.0; 2];
-        let mut z = [0.0; 2];
-        for (m, ax) in axes.iter().enumerate().take(2) {
-            u[m] = delta[ax.index()];
-            z[m] = slider[m];
-        }
-        (u, z)
-    }
-
     /// The stick force and its size over the first `n` axes.
     fn trial(&self, u: [f64; 2], z: [f64; 2], n: usize) -> ([f64; 2], f64) {
         let mut t = [0.0; 2];
