@@ -138,6 +138,8 @@ ReturnToService=2
 # Finished jobs are purged from the controller (and so from \`squeue -j\`) 10 s after they end
 # instead of the default 300 s, so a test polling squeue does not wait five minutes.
 MinJobAge=10
+# Start batch jobs at once (the default batch_sched_delay leaves 3 s between array tasks).
+SchedulerParameters=batch_sched_delay=0
 NodeName=$host CPUs=$cpus RealMemory=$mem_mb State=UNKNOWN
 PartitionName=$partition Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF

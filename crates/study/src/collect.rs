@@ -4,7 +4,7 @@
 //! the design region (the box ±α; the paper's Table 5).
 
 use crate::error::{Result, StudyError};
-use crate::execute::{RunResult, State, Status, read_result};
+use crate::execute::{Folder, RunResult, State, Status, read_result};
 use crate::file::{Quantity, Study};
 use crate::plan::Plan;
 use raildyn_doe_rsm::{
@@ -68,7 +68,7 @@ pub fn results(plan: &Plan, dir: &Path) -> Result<Vec<RunResult>> {
     plan.runs
         .iter()
         .map(|r| {
-            read_result(dir, &r.id).ok_or_else(|| {
+            read_result(dir, Folder::Runs, &r.id).ok_or_else(|| {
                 StudyError::Analysis(format!("run {}: its result vanished while reading", r.id))
             })
         })
@@ -143,4 +143,101 @@ pub fn surfaces(study: &Study, plan: &Plan, dir: &Path) -> Result<Vec<Surface>> 
         }
     }
     Ok(out)
+}
+
+/// A surface's maximum checked by a simulation at its conditions (the paper's Table 9).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verification {
+    /// The quantity.
+    pub quantity: Quantity,
+    /// The wheel.
+    pub wheel: String,
+    /// The level.
+    pub level: Option<String>,
+    /// The optimum's natural values.
+    pub natural: Vec<f64>,
+    /// The surface's maximum [-].
+    pub predicted: f64,
+    /// The simulated value at the optimum, or the run's error.
+    pub simulated: std::result::Result<f64, String>,
+}
+
+impl Verification {
+    /// (predicted − simulated)/simulated [-], as the paper's "relative difference".
+    pub fn relative_difference(&self) -> Option<f64> {
+        self.simulated
+            .as_ref()
+            .ok()
+            .map(|s| (self.predicted - s) / s)
+    }
+}
+
+/// Simulates each surface's optimum (one run per distinct level and point, results in
+/// `DIR/verify/`, resumable as the plan's runs) and compares the simulated value with the
+/// surface's maximum.
+///
+/// # Errors
+/// As [`surfaces`]; [`StudyError::File`] if the results cannot be written.
+pub fn verify(
+    study: &Study,
+    plan: &Plan,
+    dir: &Path,
+    jobs: usize,
+    progress: &(dyn Fn(&crate::execute::Outcome) + Sync),
+) -> Result<Vec<Verification>> {
+    let fitted = surfaces(study, plan, dir)?;
+    let mut runs: Vec<crate::plan::PlannedRun> = Vec::new();
+    let mut of_surface = Vec::new();
+    for s in &fitted {
+        let existing = runs
+            .iter()
+            .position(|r| r.level == s.level && r.natural == s.optimum_natural);
+        let k = match existing {
+            Some(k) => k,
+            None => {
+                let id = format!(
+                    "{}-{}-{}",
+                    s.level.as_deref().unwrap_or("all"),
+                    s.quantity.key(),
+                    s.wheel
+                );
+                runs.push(crate::plan::point(
+                    study,
+                    runs.len(),
+                    id,
+                    s.level.clone(),
+                    s.optimum_coded.clone(),
+                    s.optimum_natural.clone(),
+                )?);
+                runs.len() - 1
+            }
+        };
+        of_surface.push(k);
+    }
+    let refs: Vec<&crate::plan::PlannedRun> = runs.iter().collect();
+    let outcomes = crate::execute::run_in(study, &refs, dir, Folder::Verify, jobs, progress)?;
+    Ok(fitted
+        .iter()
+        .zip(of_surface)
+        .map(|(s, k)| {
+            let simulated = match &outcomes[k].result {
+                Err(e) => Err(e.clone()),
+                Ok(_) => read_result(dir, Folder::Verify, &runs[k].id)
+                    .and_then(|r| r.wheels.get(&s.wheel).copied())
+                    .map(|w| match s.quantity {
+                        Quantity::YOverQ => w.y_over_q,
+                        Quantity::DeltaQOverQ0 => w.delta_q_over_q0,
+                    })
+                    .ok_or_else(|| format!("no wheel {} in the verification run", s.wheel)),
+            };
+            Verification {
+                quantity: s.quantity,
+                wheel: s.wheel.clone(),
+                level: s.level.clone(),
+                natural: s.optimum_natural.clone(),
+                predicted: s.optimum_value,
+                simulated,
+            }
+        })
+        .collect())
 }

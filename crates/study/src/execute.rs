@@ -19,6 +19,9 @@ use std::path::{Path, PathBuf};
 /// Spacing of the irregularities handed to the simulator [m] (as `raildyn simulate`).
 const IRREGULARITY_STEP: f64 = 0.05;
 
+/// Track simulated beyond the end of the assessed section [m].
+pub const AFTER_SECTION: f64 = 20.0;
+
 /// One wheel's assessment in a run's result.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WheelValues {
@@ -91,30 +94,49 @@ impl State {
     }
 }
 
-fn result_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join("runs").join(format!("{id}.json"))
+/// Where a study directory keeps its results: the plan's runs, or the verification runs at
+/// the optima.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Folder {
+    /// `DIR/runs`.
+    Runs,
+    /// `DIR/verify`.
+    Verify,
 }
 
-fn failure_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join("runs").join(format!("{id}.failed.json"))
+impl Folder {
+    fn path(self, dir: &Path) -> PathBuf {
+        dir.join(match self {
+            Self::Runs => "runs",
+            Self::Verify => "verify",
+        })
+    }
+}
+
+fn result_path(dir: &Path, folder: Folder, id: &str) -> PathBuf {
+    folder.path(dir).join(format!("{id}.json"))
+}
+
+fn failure_path(dir: &Path, folder: Folder, id: &str) -> PathBuf {
+    folder.path(dir).join(format!("{id}.failed.json"))
 }
 
 /// Reads a run's result, if any (an unreadable one counts as absent).
-pub fn read_result(dir: &Path, id: &str) -> Option<RunResult> {
-    let text = std::fs::read_to_string(result_path(dir, id)).ok()?;
+pub fn read_result(dir: &Path, folder: Folder, id: &str) -> Option<RunResult> {
+    let text = std::fs::read_to_string(result_path(dir, folder, id)).ok()?;
     serde_json::from_str(&text).ok()
 }
 
-fn read_failure(dir: &Path, id: &str) -> Option<Failure> {
-    let text = std::fs::read_to_string(failure_path(dir, id)).ok()?;
+fn read_failure(dir: &Path, folder: Folder, id: &str) -> Option<Failure> {
+    let text = std::fs::read_to_string(failure_path(dir, folder, id)).ok()?;
     serde_json::from_str(&text).ok()
 }
 
 /// A run's state and, when it failed, the error.
-pub fn state(dir: &Path, run: &PlannedRun) -> (State, Option<String>) {
-    match read_result(dir, &run.id) {
+pub fn state(dir: &Path, folder: Folder, run: &PlannedRun) -> (State, Option<String>) {
+    match read_result(dir, folder, &run.id) {
         Some(r) if r.hash == run.hash => (State::Done, None),
-        other => match read_failure(dir, &run.id) {
+        other => match read_failure(dir, folder, &run.id) {
             Some(f) if f.hash == run.hash => (State::Failed, Some(f.error)),
             _ if other.is_some() => (State::Stale, None),
             _ => (State::Missing, None),
@@ -151,7 +173,6 @@ pub fn run(
     jobs: usize,
     progress: &(dyn Fn(&Outcome) + Sync),
 ) -> Result<Vec<Outcome>> {
-    use rayon::prelude::*;
     for &i in indices {
         if i >= plan.runs.len() {
             return Err(StudyError::Index {
@@ -161,17 +182,32 @@ pub fn run(
             });
         }
     }
-    std::fs::create_dir_all(dir.join("runs")).map_err(|e| StudyError::io(dir, e))?;
+    let runs: Vec<&PlannedRun> = indices.iter().map(|&i| &plan.runs[i]).collect();
+    run_in(study, &runs, dir, Folder::Runs, jobs, progress)
+}
+
+/// Runs `runs` (results in `folder` of `dir`), `jobs` at a time; as [`run`].
+///
+/// # Errors
+/// As [`run`].
+pub fn run_in(
+    study: &Study,
+    runs: &[&PlannedRun],
+    dir: &Path,
+    folder: Folder,
+    jobs: usize,
+    progress: &(dyn Fn(&Outcome) + Sync),
+) -> Result<Vec<Outcome>> {
+    use rayon::prelude::*;
+    std::fs::create_dir_all(folder.path(dir)).map_err(|e| StudyError::io(dir, e))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
         .map_err(|e| StudyError::io(dir, e))?;
     pool.install(|| {
-        indices
-            .par_iter()
-            .map(|&i| {
-                let planned = &plan.runs[i];
-                let outcome = run_one(study, planned, dir)?;
+        runs.par_iter()
+            .map(|&planned| {
+                let outcome = run_one(study, planned, dir, folder)?;
                 progress(&outcome);
                 Ok(outcome)
             })
@@ -180,8 +216,8 @@ pub fn run(
 }
 
 /// Runs one planned run unless it is done; records the result or the failure.
-fn run_one(study: &Study, planned: &PlannedRun, dir: &Path) -> Result<Outcome> {
-    if state(dir, planned).0 == State::Done {
+fn run_one(study: &Study, planned: &PlannedRun, dir: &Path, folder: Folder) -> Result<Outcome> {
+    if state(dir, folder, planned).0 == State::Done {
         return Ok(Outcome {
             index: planned.index,
             id: planned.id.clone(),
@@ -195,9 +231,9 @@ fn run_one(study: &Study, planned: &PlannedRun, dir: &Path) -> Result<Outcome> {
     let result = match computed {
         Ok(result) => {
             let text = serde_json::to_string_pretty(&result)
-                .map_err(|e| StudyError::io(&result_path(dir, &planned.id), e))?;
-            write_atomically(&result_path(dir, &planned.id), text.as_bytes())?;
-            let stale_failure = failure_path(dir, &planned.id);
+                .map_err(|e| StudyError::io(&result_path(dir, folder, &planned.id), e))?;
+            write_atomically(&result_path(dir, folder, &planned.id), text.as_bytes())?;
+            let stale_failure = failure_path(dir, folder, &planned.id);
             if stale_failure.exists() {
                 std::fs::remove_file(&stale_failure)
                     .map_err(|e| StudyError::io(&stale_failure, e))?;
@@ -211,8 +247,8 @@ fn run_one(study: &Study, planned: &PlannedRun, dir: &Path) -> Result<Outcome> {
                 error: e.to_string(),
             };
             let text = serde_json::to_string_pretty(&failure)
-                .map_err(|e| StudyError::io(&failure_path(dir, &planned.id), e))?;
-            write_atomically(&failure_path(dir, &planned.id), text.as_bytes())?;
+                .map_err(|e| StudyError::io(&failure_path(dir, folder, &planned.id), e))?;
+            write_atomically(&failure_path(dir, folder, &planned.id), text.as_bytes())?;
             Err(failure.error)
         }
     };
@@ -357,7 +393,13 @@ fn embedded(study: &Study, e: &Embedded, planned: &PlannedRun) -> Result<Forces>
     let front = xs.iter().copied().fold(f64::MIN, f64::max);
     let rear = xs.iter().copied().fold(f64::MAX, f64::min);
     let (start, end) = layout.range();
-    let (from, to) = (start - rear + 0.5, end - front - 0.5);
+    let (from, mut to) = (start - rear + 0.5, end - front - 0.5);
+    // A run ends AFTER_SECTION beyond the assessed section: the track after it cannot change
+    // the section's windows (2 m) beyond the zero-phase filter's edge transient (a few metres
+    // at 20 Hz and these speeds).
+    if let Some((_, section_end)) = study.criteria.section {
+        to = to.min(section_end + AFTER_SECTION);
+    }
     if from.is_nan() || to.is_nan() || from >= to {
         return Err(err(&format!(
             "the layout ({} m) is shorter than the vehicle ({} m)",
@@ -591,7 +633,7 @@ impl Status {
                 .runs
                 .iter()
                 .map(|r| {
-                    let (s, e) = state(dir, r);
+                    let (s, e) = state(dir, Folder::Runs, r);
                     (r.index, r.id.clone(), s, e)
                 })
                 .collect(),

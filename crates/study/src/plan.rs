@@ -100,6 +100,62 @@ fn shared_inputs(study: &Study) -> Result<Value> {
     }))
 }
 
+/// The input hash of a run of `study` at natural values `natural` and level `level`.
+fn run_hash(study: &Study, shared: &Value, natural: &[f64], level: Option<&str>) -> Result<String> {
+    let factors: Vec<Value> = study
+        .factors
+        .iter()
+        .zip(natural)
+        .map(|(f, v)| {
+            let drive = match &f.drive {
+                Drive::CargoOffset => "cargo-offset-m".to_owned(),
+                Drive::BrakingTorque => "braking-torque-nm".to_owned(),
+                Drive::Speed => "speed-kmh".to_owned(),
+                Drive::Set(p) => format!("set:{p}"),
+                Drive::Placeholder => format!("placeholder:{}", f.name),
+            };
+            json!({ "drives": drive, "scale": f.simulator_scale, "value": v })
+        })
+        .collect();
+    let inputs = json!({
+        "shared": shared,
+        "factors": factors,
+        "level": level,
+        "categorical": study.categorical.as_ref().map(|c| c.lenoir_failure),
+    });
+    let text = serde_json::to_string(&inputs).map_err(|e| StudyError::File {
+        path: study.path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    Ok(hex(&Sha256::digest(text.as_bytes())))
+}
+
+/// A run of `study` outside its design (a verification at an optimum): id, level, coded and
+/// natural values, and its input hash as a planned run's.
+///
+/// # Errors
+/// As [`Plan::new`].
+pub fn point(
+    study: &Study,
+    index: usize,
+    id: String,
+    level: Option<String>,
+    coded: Vec<f64>,
+    natural: Vec<f64>,
+) -> Result<PlannedRun> {
+    let shared = shared_inputs(study)?;
+    let hash = run_hash(study, &shared, &natural, level.as_deref())?;
+    Ok(PlannedRun {
+        index,
+        id,
+        level,
+        design_run: 0,
+        coded,
+        natural,
+        hash,
+    })
+}
+
 impl Plan {
     /// The plan of a study: its design (in standard order) for each level, the natural values
     /// by the factors' codings, and each run's input hash.
@@ -118,31 +174,7 @@ impl Plan {
                     Some(l) => format!("{l}-{:02}", run.id),
                     None => format!("r{:02}", run.id),
                 };
-                let factors: Vec<Value> = study
-                    .factors
-                    .iter()
-                    .zip(values)
-                    .map(|(f, v)| {
-                        let drive = match &f.drive {
-                            Drive::CargoOffset => "cargo-offset-m".to_owned(),
-                            Drive::BrakingTorque => "braking-torque-nm".to_owned(),
-                            Drive::Speed => "speed-kmh".to_owned(),
-                            Drive::Set(p) => format!("set:{p}"),
-                            Drive::Placeholder => format!("placeholder:{}", f.name),
-                        };
-                        json!({ "drives": drive, "scale": f.simulator_scale, "value": v })
-                    })
-                    .collect();
-                let inputs = json!({
-                    "shared": shared,
-                    "factors": factors,
-                    "level": level,
-                    "categorical": study.categorical.as_ref().map(|c| c.lenoir_failure),
-                });
-                let text = serde_json::to_string(&inputs).map_err(|e| StudyError::File {
-                    path: study.path.display().to_string(),
-                    message: e.to_string(),
-                })?;
+                let hash = run_hash(study, &shared, values, level.as_deref())?;
                 runs.push(PlannedRun {
                     index: runs.len(),
                     id,
@@ -150,7 +182,7 @@ impl Plan {
                     design_run: run.id,
                     coded: run.coded.clone(),
                     natural: values.clone(),
-                    hash: hex(&Sha256::digest(text.as_bytes())),
+                    hash,
                 });
             }
         }

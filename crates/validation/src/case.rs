@@ -195,6 +195,8 @@ pub enum CaseInput {
     /// `raildyn-simulation`: a static quantity of a vehicle file (mass, wheel load, element
     /// force).
     SimulationStatics(super::simulation::StaticsCase),
+    /// A quantity of a derailment study (`raildyn-study`).
+    Study(super::study::StudyCase),
     /// `raildyn-vehicle`: the critical speed (or ω) of a vehicle file.
     VehicleCriticalSpeed(super::vehicle::CriticalCase),
     /// `raildyn-vehicle`: the kinematic wavenumber of a free wheelset (eigenvalues or Klingel).

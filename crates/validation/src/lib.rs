@@ -38,6 +38,7 @@ pub mod criteria;
 pub mod doe_rsm;
 mod scaling;
 pub mod simulation;
+pub mod study;
 mod table;
 pub mod track;
 pub mod vehicle;
@@ -341,6 +342,7 @@ fn compute(input: &CaseInput) -> Result<f64, String> {
         CaseInput::CriteriaSetting(c) => criteria::setting(c),
         CaseInput::TrackCurve(c) => track::curve(c),
         CaseInput::SimulationStatics(c) => simulation::statics(c),
+        CaseInput::Study(c) => study::evaluate(c),
         CaseInput::VehicleCriticalSpeed(c) => vehicle::critical_case(c),
         CaseInput::VehicleFreeWheelset(c) => vehicle::free_wheelset(c),
         CaseInput::VehicleRigidBogie(c) => vehicle::rigid_bogie(c),

@@ -30,8 +30,23 @@ enum StudyCommand {
     Status(StatusArgs),
     /// Responses → surfaces, significance, optima (the paper's Table 5).
     Collect(CollectArgs),
+    /// Simulates at each optimum: predicted vs simulated (the paper's Table 9).
+    Verify(VerifyArgs),
     /// Writes DIR/slurm.sbatch, an array job over the runs.
     Slurm(SlurmArgs),
+}
+
+#[derive(Args)]
+struct VerifyArgs {
+    /// The study directory.
+    dir: PathBuf,
+    /// Runs at a time (default: the machine's cores).
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
+    /// Print JSON: {"verifications": [{"quantity", "wheel", "level", "natural", "predicted",
+    /// "simulated", "relative_difference"}]}.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args)]
@@ -97,6 +112,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<String> {
         StudyCommand::Run(a) => run_command(a),
         StudyCommand::Status(a) => status(a),
         StudyCommand::Collect(a) => collect_command(a),
+        StudyCommand::Verify(a) => verify_command(a),
         StudyCommand::Slurm(a) => slurm_command(a),
     }
 }
@@ -163,11 +179,7 @@ fn run_command(a: &RunArgs) -> Result<String> {
         (None, Some(r)) => range(r, n)?,
         (None, None) => (0..n).collect(),
     };
-    let jobs = match a.jobs {
-        Some(0) => bail!("--jobs: must be at least 1"),
-        Some(j) => j,
-        None => std::thread::available_parallelism().map_or(1, std::num::NonZero::get),
-    };
+    let jobs = jobs(a.jobs)?;
     let terminal = std::io::stderr().is_terminal();
     let finished = AtomicUsize::new(0);
     let total = indices.len();
@@ -209,6 +221,82 @@ fn run_command(a: &RunArgs) -> Result<String> {
             a.dir.display()
         )
     }
+}
+
+/// `--jobs`, by default the machine's cores.
+fn jobs(given: Option<usize>) -> Result<usize> {
+    match given {
+        Some(0) => bail!("--jobs: must be at least 1"),
+        Some(j) => Ok(j),
+        None => Ok(std::thread::available_parallelism().map_or(1, std::num::NonZero::get)),
+    }
+}
+
+fn verify_command(a: &VerifyArgs) -> Result<String> {
+    let (study, plan) = load(&a.dir)?;
+    let rows = collect::verify(&study, &plan, &a.dir, jobs(a.jobs)?, &|_| {})?;
+    if a.json {
+        let list: Vec<Value> = rows
+            .iter()
+            .map(|v| {
+                let mut natural = Map::new();
+                for (f, x) in study.factors.iter().zip(&v.natural) {
+                    natural.insert(f.name.clone(), json!(x));
+                }
+                json!({
+                    "quantity": v.quantity.key(),
+                    "wheel": v.wheel,
+                    "level": v.level,
+                    "natural": natural,
+                    "predicted": v.predicted,
+                    "simulated": v.simulated.as_ref().ok(),
+                    "error": v.simulated.as_ref().err(),
+                    "relative_difference": v.relative_difference(),
+                })
+            })
+            .collect();
+        return Ok(format!(
+            "{}\n",
+            serde_json::to_string_pretty(&json!({ "verifications": list }))?
+        ));
+    }
+    let mut out = format!(
+        "{}: the surfaces' maxima against simulations at their conditions (the paper's Table 9)\n\n{:<8} {:<6} {:<6} ",
+        study.name, "quantity", "wheel", "level"
+    );
+    for f in &study.factors {
+        out += &format!("{:>14} ", f.name);
+    }
+    out += &format!(
+        "{:>10} {:>10} {:>9}\n",
+        "predicted", "simulated", "rel.diff"
+    );
+    for v in &rows {
+        out += &format!(
+            "{:<8} {:<6} {:<6} ",
+            v.quantity.label(),
+            v.wheel,
+            v.level.as_deref().unwrap_or("-")
+        );
+        for x in &v.natural {
+            out += &format!("{:>14} ", significant(*x));
+        }
+        match &v.simulated {
+            Ok(simulated) => {
+                let d = (v.predicted - simulated) / simulated;
+                out += &format!(
+                    "{:>10} {:>10} {:>+8.1}%\n",
+                    significant(v.predicted),
+                    significant(*simulated),
+                    100.0 * d
+                );
+            }
+            Err(e) => {
+                out += &format!("{:>10}  failed: {e}\n", significant(v.predicted));
+            }
+        }
+    }
+    Ok(out)
 }
 
 fn status(a: &StatusArgs) -> Result<String> {

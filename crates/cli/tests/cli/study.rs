@@ -136,6 +136,20 @@ fn an_external_simulator_runs_the_study_to_its_surfaces() {
     }
     assert_eq!(responses[0]["quantity"], "delta_q_over_q0");
     assert_eq!(responses[0]["wheel"], "1L");
+    // verify simulates at each optimum: the prediction and the simulation side by side.
+    let v = json(&["study", "verify", path(&runs), "--json", "--jobs", "2"]);
+    let rows = v["verifications"].as_array().expect("verifications");
+    assert_eq!(rows.len(), 2);
+    for (row, response) in rows.iter().zip(responses) {
+        assert_eq!(row["wheel"], response["wheel"]);
+        let (predicted, simulated) = (num(&row["predicted"]), num(&row["simulated"]));
+        assert!((predicted - num(&response["optimum"]["value"])).abs() < 1e-12);
+        let relative = num(&row["relative_difference"]);
+        assert!(
+            (relative - (predicted - simulated) / simulated).abs() < 1e-12,
+            "{row}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
