@@ -176,6 +176,20 @@ pub(crate) enum Layer<'a> {
         /// Ordinate.
         y: f64,
     },
+    /// Bars from 0 to each value, centred on `x` with `width` (one series of a grouped bar
+    /// chart: offset the series' x by their share of the group).
+    Bars {
+        /// Legend text.
+        label: String,
+        /// Bar centres.
+        x: Vec<f64>,
+        /// Bar heights (non-finite: no bar).
+        heights: Vec<f64>,
+        /// Bar width, in x units.
+        width: f64,
+        /// Colour (the stroke is ignored).
+        style: Style,
+    },
     /// A scalar field as a heat map (blue low, red high) with `contours` levels of iso-lines.
     Field {
         /// Legend text (the range of the values is added).
@@ -195,6 +209,7 @@ impl Layer<'_> {
             | Self::Horizontal { label, .. }
             | Self::Vertical { label, .. }
             | Self::Marker { label, .. }
+            | Self::Bars { label, .. }
             | Self::Field { label, .. } => label,
         }
     }
@@ -210,6 +225,15 @@ impl Layer<'_> {
             Self::Horizontal { y, .. } => (None, span([*y].into_iter())),
             Self::Vertical { x, .. } => (span([*x].into_iter()), None),
             Self::Marker { x, y, .. } => (span([*x].into_iter()), span([*y].into_iter())),
+            Self::Bars {
+                x, heights, width, ..
+            } => (
+                union(
+                    span(x.iter().map(|c| c - width / 2.0)),
+                    span(x.iter().map(|c| c + width / 2.0)),
+                ),
+                union(span(heights.iter().copied()), Some((0.0, 0.0))),
+            ),
             Self::Field { grid, .. } => {
                 (span(grid.x.iter().copied()), span(grid.y.iter().copied()))
             }
@@ -626,6 +650,33 @@ fn draw_layer(s: &mut String, frame: &Frame, layer: &Layer<'_>) {
                 escape(label)
             );
         }
+        Layer::Bars {
+            x,
+            heights,
+            width,
+            style,
+            label,
+        } => {
+            let zero = frame.sy(0.0);
+            for (&c, &h) in x.iter().zip(heights) {
+                if !(c.is_finite() && h.is_finite()) {
+                    continue;
+                }
+                let (left, right) = (frame.sx(c - width / 2.0), frame.sx(c + width / 2.0));
+                let top = frame.sy(h);
+                let _ = writeln!(
+                    s,
+                    r#"<rect class="bar" x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="{}"><title>{}: {}</title></rect>"#,
+                    left,
+                    top.min(zero),
+                    (right - left).max(0.5),
+                    (zero - top).abs(),
+                    style.colour.css(),
+                    escape(label),
+                    significant(h)
+                );
+            }
+        }
         Layer::Field { .. } => {}
     }
 }
@@ -669,6 +720,14 @@ fn draw_legend(s: &mut String, frame: &Frame, layers: &[Layer<'_>]) {
             | Layer::Samples { style, .. }
             | Layer::Horizontal { style, .. }
             | Layer::Vertical { style, .. } => (swatch(*style), label.to_owned()),
+            Layer::Bars { style, .. } => (
+                format!(
+                    r#"<rect x="{x}" y="{}" width="22" height="10" fill="{}"/>"#,
+                    y - 5.0,
+                    style.colour.css()
+                ),
+                label.to_owned(),
+            ),
             Layer::Marker { .. } => (
                 format!(
                     r#"<circle cx="{}" cy="{y}" r="5" fill="white" stroke="black" stroke-width="2"/>"#,

@@ -207,6 +207,43 @@ pub struct Analysis {
     pub significance: f64,
 }
 
+/// What a reference value is of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum ReferenceKind {
+    /// A surface's maximum (the paper's Table 5).
+    Maximum,
+    /// A simulation at a surface's optimum (the paper's Table 9).
+    Verified,
+}
+
+/// A published value to compare the study's with (the report prints both).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Maximum or verified.
+    pub kind: ReferenceKind,
+    /// The quantity.
+    pub quantity: Quantity,
+    /// The wheel.
+    pub wheel: String,
+    /// The level, if the study has levels.
+    pub level: Option<String>,
+    /// The value [-].
+    pub value: f64,
+    /// Where it is printed.
+    pub source: String,
+}
+
+/// What the report draws as contour plots: one surface over two factors, per level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContourSpec {
+    /// The quantity.
+    pub quantity: Quantity,
+    /// The wheel.
+    pub wheel: String,
+    /// The factors on the x and y axes (indices into the factors).
+    pub axes: (usize, usize),
+}
+
 /// A checked study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Study {
@@ -228,6 +265,10 @@ pub struct Study {
     pub responses: Vec<Response>,
     /// The analysis.
     pub analysis: Analysis,
+    /// Published values to compare with.
+    pub references: Vec<Reference>,
+    /// The report's contour plots.
+    pub contour: ContourSpec,
 }
 
 #[derive(Deserialize)]
@@ -246,6 +287,29 @@ struct RawStudy {
     response: Vec<RawResponse>,
     #[serde(default)]
     analysis: RawAnalysis,
+    #[serde(default)]
+    reference: Vec<RawReference>,
+    #[serde(default)]
+    report: RawReport,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReference {
+    kind: String,
+    quantity: Quantity,
+    wheel: String,
+    level: Option<String>,
+    value: f64,
+    source: String,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawReport {
+    contour_quantity: Option<Quantity>,
+    contour_wheel: Option<String>,
+    contour_axes: Option<[String; 2]>,
 }
 
 #[derive(Deserialize)]
@@ -776,7 +840,106 @@ impl Study {
                 ),
             ));
         }
+        // References.
+        let mut references = Vec::new();
+        for (i, r) in raw.reference.iter().enumerate() {
+            let key = |k: &str| format!("reference[{i}].{k}");
+            let kind = match r.kind.as_str() {
+                "maximum" => ReferenceKind::Maximum,
+                "verified" => ReferenceKind::Verified,
+                other => {
+                    return Err(bad(
+                        key("kind"),
+                        format!("expected maximum or verified, got '{other}'"),
+                    ));
+                }
+            };
+            if !responses
+                .iter()
+                .any(|x| x.quantity == r.quantity && x.wheels.contains(&r.wheel))
+            {
+                return Err(bad(
+                    key("wheel"),
+                    format!(
+                        "{} on '{}' is not a response of the study",
+                        r.quantity.key(),
+                        r.wheel
+                    ),
+                ));
+            }
+            let known = match &categorical {
+                None => r.level.is_none(),
+                Some(c) => r.level.as_ref().is_some_and(|l| c.levels.contains(l)),
+            };
+            if !known {
+                return Err(bad(
+                    key("level"),
+                    format!("{:?} is not a level of the study", r.level),
+                ));
+            }
+            if !r.value.is_finite() {
+                return Err(bad(
+                    key("value"),
+                    format!("must be finite, got {}", r.value),
+                ));
+            }
+            references.push(Reference {
+                kind,
+                quantity: r.quantity,
+                wheel: r.wheel.clone(),
+                level: r.level.clone(),
+                value: r.value,
+                source: r.source.clone(),
+            });
+        }
+        // The report's contours: by default the first response's first wheel over the first
+        // and the last factor.
+        let report = &raw.report;
+        let quantity = report.contour_quantity.unwrap_or(responses[0].quantity);
+        let wheel = report
+            .contour_wheel
+            .clone()
+            .unwrap_or_else(|| responses[0].wheels[0].clone());
+        if !responses
+            .iter()
+            .any(|x| x.quantity == quantity && x.wheels.contains(&wheel))
+        {
+            return Err(bad(
+                "report.contour_wheel".into(),
+                format!(
+                    "{} on '{wheel}' is not a response of the study",
+                    quantity.key()
+                ),
+            ));
+        }
+        let axes = match &report.contour_axes {
+            None => (0, factors.len() - 1),
+            Some([a, b]) => {
+                let find = |n: &String| {
+                    factors.iter().position(|f| f.name == *n).ok_or_else(|| {
+                        bad(
+                            "report.contour_axes".into(),
+                            format!("'{n}' is not a factor"),
+                        )
+                    })
+                };
+                let (i, j) = (find(a)?, find(b)?);
+                if i == j {
+                    return Err(bad(
+                        "report.contour_axes".into(),
+                        "the two axes must be different factors".into(),
+                    ));
+                }
+                (i, j)
+            }
+        };
         Ok(Self {
+            references,
+            contour: ContourSpec {
+                quantity,
+                wheel,
+                axes,
+            },
             name: raw.name,
             path: path.to_path_buf(),
             design,

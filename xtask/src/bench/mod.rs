@@ -1,8 +1,8 @@
 //! `cargo xtask bench`: times the kernels the issues name, in a release build.
 //!
 //! Method: each kernel runs once to warm up, then the number of calls per sample is chosen so a
-//! sample lasts at least [`MIN_SAMPLE`]; [`SAMPLES`] samples are timed and the median time per
-//! call is reported. A debug xtask re-runs itself with `--release` first, so numbers are always
+//! sample lasts at least [`MIN_SAMPLE`]; [`SAMPLES`] samples are timed ([`LONG_SAMPLES`] for a
+//! kernel whose call lasts over [`LONG_CALL`]) and the median time per call is reported. A debug xtask re-runs itself with `--release` first, so numbers are always
 //! from optimised code.
 
 use super::Options;
@@ -16,11 +16,16 @@ mod doe_rsm;
 mod io;
 mod scaling;
 mod simulation;
+mod study;
 mod track;
 mod vehicle;
 
 /// Timed samples per kernel.
 const SAMPLES: usize = 21;
+/// Timed samples of a kernel whose one call lasts longer than [`LONG_CALL`] (a whole study).
+const LONG_SAMPLES: usize = 5;
+/// A call this long is timed [`LONG_SAMPLES`] times, not [`SAMPLES`].
+const LONG_CALL: Duration = Duration::from_secs(6);
 /// Shortest sample: long enough that the clock's resolution is < 0.1 % of it.
 const MIN_SAMPLE: Duration = Duration::from_millis(20);
 
@@ -63,22 +68,33 @@ const GROUPS: &[Group] = &[
     ("io/", io::kernels),
     ("track/", track::kernels),
     ("simulation/", simulation::kernels),
+    ("study/", study::kernels),
 ];
 
 fn time(kernel: &mut Kernel) -> Timing {
+    let warm = Instant::now();
     (kernel.run)();
+    let warm = warm.elapsed();
+    let samples = if warm > LONG_CALL {
+        LONG_SAMPLES
+    } else {
+        SAMPLES
+    };
     let mut calls: u32 = 1;
-    loop {
-        let start = Instant::now();
-        for _ in 0..calls {
-            (kernel.run)();
+    // One call as long as a sample needs no calibration.
+    if warm < MIN_SAMPLE {
+        loop {
+            let start = Instant::now();
+            for _ in 0..calls {
+                (kernel.run)();
+            }
+            if start.elapsed() >= MIN_SAMPLE || calls >= 1 << 30 {
+                break;
+            }
+            calls *= 2;
         }
-        if start.elapsed() >= MIN_SAMPLE || calls >= 1 << 30 {
-            break;
-        }
-        calls *= 2;
     }
-    let mut per_call: Vec<f64> = (0..SAMPLES)
+    let mut per_call: Vec<f64> = (0..samples)
         .map(|_| {
             let start = Instant::now();
             for _ in 0..calls {
@@ -88,11 +104,11 @@ fn time(kernel: &mut Kernel) -> Timing {
         })
         .collect();
     per_call.sort_by(f64::total_cmp);
-    let median_s = per_call[SAMPLES / 2];
+    let median_s = per_call[samples / 2];
     Timing {
         kernel: kernel.name,
         median_s,
-        runs: SAMPLES,
+        runs: samples,
         #[allow(clippy::cast_precision_loss)]
         megabytes_per_s: kernel.bytes.map(|b| b as f64 / median_s / 1e6),
     }

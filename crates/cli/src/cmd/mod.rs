@@ -14,4 +14,5 @@ pub(crate) mod scale;
 pub(crate) mod simulate;
 pub(crate) mod stability;
 pub(crate) mod study;
+pub(crate) mod study_report;
 pub(crate) mod track;

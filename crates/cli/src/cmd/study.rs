@@ -32,8 +32,22 @@ enum StudyCommand {
     Collect(CollectArgs),
     /// Simulates at each optimum: predicted vs simulated (the paper's Table 9).
     Verify(VerifyArgs),
+    /// Markdown with SVG figures: design, bars per run, maxima, contours, verification.
+    Report(ReportArgs),
     /// Writes DIR/slurm.sbatch, an array job over the runs.
     Slurm(SlurmArgs),
+}
+
+#[derive(Args)]
+struct ReportArgs {
+    /// The study directory.
+    dir: PathBuf,
+    /// The Markdown report; its figures go into a folder beside it named after it.
+    #[arg(long, value_name = "REPORT.md")]
+    output: PathBuf,
+    /// Runs at a time for the verification runs (default: the machine's cores).
+    #[arg(long, value_name = "N")]
+    jobs: Option<usize>,
 }
 
 #[derive(Args)]
@@ -113,6 +127,7 @@ pub(crate) fn run(args: &StudyArgs) -> Result<String> {
         StudyCommand::Status(a) => status(a),
         StudyCommand::Collect(a) => collect_command(a),
         StudyCommand::Verify(a) => verify_command(a),
+        StudyCommand::Report(a) => report_command(a),
         StudyCommand::Slurm(a) => slurm_command(a),
     }
 }
@@ -297,6 +312,25 @@ fn verify_command(a: &VerifyArgs) -> Result<String> {
         }
     }
     Ok(out)
+}
+
+fn report_command(a: &ReportArgs) -> Result<String> {
+    let (study, plan) = load(&a.dir)?;
+    let stem = a
+        .output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .ok_or_else(|| anyhow!("--output: expected a file name such as REPORT.md"))?;
+    let parent = a.output.parent().unwrap_or_else(|| Path::new(""));
+    let figures = parent.join(&stem);
+    let md = super::study_report::report(&study, &plan, &a.dir, &figures, &stem, jobs(a.jobs)?)?;
+    std::fs::write(&a.output, md)
+        .with_context(|| format!("--output: cannot write {}", a.output.display()))?;
+    Ok(format!(
+        "{}: the report, with its figures in {}\n",
+        a.output.display(),
+        figures.display()
+    ))
 }
 
 fn status(a: &StatusArgs) -> Result<String> {
