@@ -437,6 +437,15 @@ impl Study {
             message,
         };
         let base = path.parent().unwrap_or_else(|| Path::new("."));
+        // A positive value with a default, or an error naming `key`.
+        let positive = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
+            let v = v.unwrap_or(default);
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(bad(key.to_owned(), format!("must be > 0, got {v}")))
+            }
+        };
         // The design.
         let k = raw.factor.len();
         let center_points = match raw.design.center_points {
@@ -659,17 +668,8 @@ impl Study {
                         "a placeholder level needs an external command".into(),
                     ));
                 }
-                let positive = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
-                    let v = v.unwrap_or(default);
-                    if v.is_finite() && v > 0.0 {
-                        Ok(v)
-                    } else {
-                        Err(bad(
-                            format!("simulator.{key}"),
-                            format!("must be > 0, got {v}"),
-                        ))
-                    }
-                };
+                let positive =
+                    |key: &str, v, default| positive(&format!("simulator.{key}"), v, default);
                 let band = s.band_m.unwrap_or([1.0, 150.0]);
                 if !(band[0] > 0.0 && band[0] < band[1] && band[1].is_finite()) {
                     return Err(bad(
@@ -748,17 +748,7 @@ impl Study {
         };
         // Criteria.
         let c = &raw.criteria;
-        let positive = |key: &str, v: Option<f64>, default: f64| -> Result<f64> {
-            let v = v.unwrap_or(default);
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(bad(
-                    format!("criteria.{key}"),
-                    format!("must be > 0, got {v}"),
-                ))
-            }
-        };
+        let positive = |key: &str, v, default| positive(&format!("criteria.{key}"), v, default);
         let order = match c.order {
             None => 4,
             Some(n) if (1..=8).contains(&n) => usize::try_from(n).unwrap_or(4),
