@@ -237,6 +237,35 @@ fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     true
 }
 
+/// Spacing of the irregularities a run is given [m] (a 0.5 ms step at 100 km/h travels 14 mm;
+/// the rails are interpolated linearly between samples).
+pub const IRREGULARITY_STEP: f64 = 0.05;
+
+/// How far the vehicle's reference point can travel over a layout with every body on it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Travel {
+    /// The reference distance at the start and at the end [m] (0.5 m in from each end).
+    pub range: (f64, f64),
+    /// The foremost and the rearmost body's x relative to the reference point [m].
+    pub front: f64,
+    /// See `front`.
+    pub rear: f64,
+}
+
+/// The travel of `model` over a layout spanning `(start, end)` [m], or `None` when the layout
+/// is shorter than the vehicle.
+pub fn travel(model: &Model, (start, end): (f64, f64)) -> Option<Travel> {
+    let xs = model.bodies().iter().map(|b| b.position[0]);
+    let front = xs.clone().fold(f64::MIN, f64::max);
+    let rear = xs.fold(f64::MAX, f64::min);
+    let (from, to) = (start - rear + 0.5, end - front - 0.5);
+    (from < to).then_some(Travel {
+        range: (from, to),
+        front,
+        rear,
+    })
+}
+
 /// Options of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunOptions {

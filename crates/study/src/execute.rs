@@ -16,9 +16,6 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Spacing of the irregularities handed to the simulator [m] (as `raildyn simulate`).
-const IRREGULARITY_STEP: f64 = 0.05;
-
 /// Track simulated beyond the end of the assessed section [m].
 pub const AFTER_SECTION: f64 = 20.0;
 
@@ -351,7 +348,9 @@ fn embedded(study: &Study, e: &Embedded, planned: &PlannedRun) -> Result<Forces>
     use raildyn_simulation::file::{VehicleOptions, parse_override, read};
     use raildyn_simulation::geometry::{KNOT_SPACING, TrackGeometry};
     use raildyn_simulation::model::TrackInput;
-    use raildyn_simulation::run::{RunOptions, Sample, simulate, static_equilibrium};
+    use raildyn_simulation::run::{
+        IRREGULARITY_STEP, RunOptions, Sample, Travel, simulate, static_equilibrium, travel,
+    };
     use raildyn_track::{Irregularities, Layout, Spectrum, SynthesisOptions, synthesize};
     let err = |e: &dyn std::fmt::Display| run_error(planned, e);
     let s = drives(study, planned);
@@ -389,21 +388,29 @@ fn embedded(study: &Study, e: &Embedded, planned: &PlannedRun) -> Result<Forces>
         .or(e.speed)
         .ok_or_else(|| err(&"no speed: neither a factor nor simulator.speed_kmh gives one"))?;
     // The reference point's travel keeps every body on the layout.
-    let xs: Vec<f64> = v.model.bodies().iter().map(|b| b.position[0]).collect();
-    let front = xs.iter().copied().fold(f64::MIN, f64::max);
-    let rear = xs.iter().copied().fold(f64::MAX, f64::min);
     let (start, end) = layout.range();
-    let (from, mut to) = (start - rear + 0.5, end - front - 0.5);
+    let Some(Travel {
+        range: (from, mut to),
+        front,
+        rear,
+    }) = travel(&v.model, (start, end))
+    else {
+        return Err(err(&format!(
+            "the layout ({} m) is shorter than the vehicle",
+            end - start
+        )));
+    };
     // A run ends AFTER_SECTION beyond the assessed section: the track after it cannot change
     // the section's windows (2 m) beyond the zero-phase filter's edge transient (a few metres
     // at 20 Hz and these speeds).
     if let Some((_, section_end)) = study.criteria.section {
         to = to.min(section_end + AFTER_SECTION);
     }
-    if from.is_nan() || to.is_nan() || from >= to {
+    if from >= to {
         return Err(err(&format!(
-            "the layout ({} m) is shorter than the vehicle ({} m)",
-            end - start,
+            "the section ends at {} m, before the run starts ({} m; the vehicle spans {} m)",
+            to - AFTER_SECTION,
+            from,
             front - rear
         )));
     }

@@ -11,15 +11,14 @@ use raildyn::simulation::SimulationError;
 use raildyn::simulation::file::{Vehicle, VehicleOptions, parse_override, read};
 use raildyn::simulation::geometry::{KNOT_SPACING, TrackGeometry};
 use raildyn::simulation::model::TrackInput;
-use raildyn::simulation::run::{RunError, RunOptions, Sample, simulate, static_equilibrium};
+use raildyn::simulation::run::{
+    IRREGULARITY_STEP, RunError, RunOptions, Sample, Travel, simulate, static_equilibrium, travel,
+};
 use raildyn::track::synthesis::steps;
 use serde_json::{Map, Value, json};
 use std::io::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
-
-/// Spacing of the irregularities handed to the simulator [m].
-const IRREGULARITY_STEP: f64 = 0.05;
 
 /// Options of `raildyn simulate`.
 #[derive(Args)]
@@ -260,20 +259,21 @@ fn run_command(a: &RunArgs) -> Result<String> {
         .ok_or_else(|| anyhow!("--output: a forces file is needed"))?;
     let statics = static_equilibrium(&mut v.model)?;
     // The vehicle's reference point runs so that every body stays on the layout.
-    let xs: Vec<f64> = v.model.bodies().iter().map(|b| b.position[0]).collect();
-    let (front, rear) = (
-        xs.iter().copied().fold(f64::MIN, f64::max),
-        xs.iter().copied().fold(f64::MAX, f64::min),
-    );
     let (start, end) = layout.range();
-    let (from, to) = (start - rear + 0.5, end - front - 0.5);
-    if from.is_nan() || to.is_nan() || from >= to {
+    let Some(Travel {
+        range: (from, to),
+        front,
+        ..
+    }) = travel(&v.model, (start, end))
+    else {
+        let xs = v.model.bodies().iter().map(|b| b.position[0]);
+        let length = xs.clone().fold(f64::MIN, f64::max) - xs.fold(f64::MAX, f64::min);
         bail!(
             "--layout: {} m long, shorter than the vehicle ({} m)",
             significant(end - start),
-            significant(front - rear)
+            significant(length)
         );
-    }
+    };
     // Irregularities over every body's travel, on a grid that the step divides.
     let (lo, hi) = (start, end);
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
