@@ -38,6 +38,8 @@ use crate::geometry::TrackGeometry;
 use crate::wheel_rail::{PATCHES, TrackSupport, WheelRailTable};
 use raildyn_track::Irregularities;
 
+mod lanes;
+
 /// Standard gravity g [m/s²] (the track crate's and EN 14363's value).
 pub const GRAVITY: f64 = 9.81;
 
@@ -228,8 +230,10 @@ pub struct Model {
     element_pair: Vec<usize>,
     /// The elements in evaluation order, compiled to flat records (see [`Compiled`]).
     compiled: Vec<Compiled>,
-    /// The friction links of every compiled friction element, back to back: (element, c_k).
-    compiled_links: Vec<(usize, f64)>,
+    /// The compiled elements evaluated four at a time ([`lanes`]).
+    batches: lanes::Batches,
+    /// The positions of the others (rotational springs, anchors) in evaluation order.
+    singles: Vec<usize>,
 }
 
 /// The track a run sees: the layout's geometry (sampled), irregularities (sampled), speed.
@@ -428,7 +432,7 @@ impl Model {
             })
             .collect();
         let mut compiled_links = Vec::new();
-        let compiled = order
+        let compiled: Vec<Compiled> = order
             .iter()
             .map(|&k| {
                 Compiled::new(
@@ -442,9 +446,19 @@ impl Model {
                 )
             })
             .collect();
+        let batches = lanes::Batches::new(&compiled, &compiled_links);
+        let singles = (0..compiled.len())
+            .filter(|&slot| {
+                matches!(
+                    compiled[slot].fast,
+                    Fast::Rotational { .. } | Fast::Anchor { .. }
+                )
+            })
+            .collect();
         Ok(Self {
             compiled,
-            compiled_links,
+            batches,
+            singles,
             prepared,
             bodies,
             elements,
@@ -545,147 +559,25 @@ impl Model {
             let spacing = self.bodies[bj].position[0] - self.bodies[bi].position[0];
             ws.relative[p] = relative_frame(&ws.frames[bi], &ws.frames[bj], spacing);
         }
-        for c in &self.compiled {
-            self.compiled_forces(c, slider, statics, ws);
+        for &slot in &self.singles {
+            self.single_forces(slot, ws);
         }
+        self.batched_forces(slider, statics, ws);
         for (w, &b) in self.wheelsets.iter().enumerate() {
             self.wheelset_forces(w, b, track, s, pos, vel, statics, ws)?;
         }
         Ok(())
     }
 
-    /// Adds a compiled element's forces and moments to its two bodies: the arithmetic of
-    /// the general formulas on flat data, the rate computed only where a kind needs it and
-    /// nothing added for an open stop.
-    #[inline]
-    fn compiled_forces(&self, c: &Compiled, slider: &[f64], statics: bool, ws: &mut Workspace) {
+    /// Adds a rotational spring's or an anchor's forces and moments to its bodies (the kinds
+    /// evaluated one by one; the others are evaluated four at a time, [`lanes`]).
+    fn single_forces(&self, slot: usize, ws: &mut Workspace) {
+        let c = &self.compiled[slot];
         let (qi, qj) = (ws.seen_pos[c.bi], ws.seen_pos[c.bj]);
-        let relative = ws.relative[c.pair];
-        let rotation = relative.1;
-        let delta = c.deflection(&qi, &qj, relative);
-        let (force, signal, couple) = match c.fast {
-            Fast::Shear {
-                shear,
-                axial,
-                free_length,
-                unit,
-                length: nominal_length,
-                span,
-            } => {
-                let along = dot(delta, unit);
-                let length = nominal_length - along;
-                let compression = if length < free_length {
-                    axial * (free_length - length)
-                } else {
-                    0.0
-                };
-                let across = sub(delta, scale(unit, along));
-                let f = add(
-                    [shear[0] * across[0], shear[1] * across[1], 0.0],
-                    scale(unit, compression),
-                );
-                let length_vector = sub(span, delta);
-                (f, compression, Some(scale(cross(length_vector, f), -0.5)))
-            }
-            Fast::Stop {
-                axis,
-                clearance,
-                stiffness,
-                preload,
-                smoothing,
-                solid,
-            } => {
-                let d = delta[axis];
-                let positive = stop_force(d - clearance.1, stiffness, preload, smoothing, solid);
-                let negative = stop_force(-clearance.0 - d, stiffness, preload, smoothing, solid);
-                let mut f = [0.0; 3];
-                f[axis] = positive - negative;
-                ws.signals[c.k] = positive + negative;
-                if f[axis] == 0.0 {
-                    return;
-                }
-                (f, positive + negative, None)
-            }
-            Fast::Friction {
-                axes,
-                n,
-                friction,
-                normal,
-                stick,
-                links,
-                offset,
-            } => {
-                let law = self.stick_slip(
-                    friction,
-                    normal,
-                    stick,
-                    &self.compiled_links[links.0..links.1],
-                    ws,
-                );
-                let mut f = [0.0; 3];
-                if !statics {
-                    let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
-                    let vri = add([vi[0], vi[1], vi[2]], cross([vi[3], vi[4], vi[5]], c.ai));
-                    let vrj = add([vj[0], vj[1], vj[2]], cross([vj[3], vj[4], vj[5]], c.aj));
-                    let rate = sub(add(vrj, cross(rotation, vrj)), vri);
-                    if n == 1 {
-                        // `StickSlip::force` and `slider_rate` on one axis: the trial force's
-                        // size √(t² + 0²) is |t| bit for bit (IEEE square root of a square).
-                        let a = axes[0];
-                        let (u, z, du) = (delta[a], slider[offset], rate[a]);
-                        let t = law.stick * (u - z);
-                        let size = t.abs();
-                        f[a] = if size > law.limit && size > 0.0 {
-                            t * (law.limit / size)
-                        } else {
-                            t
-                        };
-                        ws.slider_rates[offset] =
-                            if size >= law.limit && (size == 0.0 || t * du >= 0.0) {
-                                du
-                            } else {
-                                0.0
-                            };
-                    } else {
-                        let mut u = [0.0; 2];
-                        let mut z = [0.0; 2];
-                        let mut du = [0.0; 2];
-                        for m in 0..n {
-                            u[m] = delta[axes[m]];
-                            z[m] = slider[offset + m];
-                            du[m] = rate[axes[m]];
-                        }
-                        let force = law.force(u, z, n);
-                        for m in 0..n {
-                            f[axes[m]] = force[m];
-                        }
-                        let dz = law.slider_rate(u, z, du, n);
-                        ws.slider_rates[offset..offset + n].copy_from_slice(&dz[..n]);
-                    }
-                }
-                let size = if n == 1 { f[axes[0]].abs() } else { norm(f) };
-                ws.signals[c.k] = size;
-                if size == 0.0 {
-                    return;
-                }
-                (f, size, None)
-            }
-            Fast::Spring {
-                stiffness,
-                damping,
-                preload,
-            } => {
-                let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
-                let vri = add([vi[0], vi[1], vi[2]], cross([vi[3], vi[4], vi[5]], c.ai));
-                let vrj = add([vj[0], vj[1], vj[2]], cross([vj[3], vj[4], vj[5]], c.aj));
-                let rate = sub(add(vrj, cross(rotation, vrj)), vri);
-                let f: [f64; 3] = std::array::from_fn(|a| {
-                    stiffness[a] * delta[a] + damping[a] * rate[a] + preload[a]
-                });
-                (f, f[2], None)
-            }
+        let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
+        match c.fast {
             Fast::Rotational { stiffness, damping } => {
-                let (vi, vj) = (ws.seen_vel[c.bi], ws.seen_vel[c.bj]);
+                let rotation = ws.relative[c.pair].1;
                 let phi: [f64; 3] = std::array::from_fn(|a| qj[3 + a] + rotation[a] - qi[3 + a]);
                 let rate: [f64; 3] = std::array::from_fn(|a| vj[3 + a] - vi[3 + a]);
                 let m: [f64; 3] =
@@ -695,38 +587,18 @@ impl Model {
                     apply(&mut ws.forces[b], [0.0; 3], moment, wheelset);
                 }
                 ws.signals[c.k] = m[2];
-                return;
             }
             Fast::Anchor { stiffness, damping } => {
                 // Body i's x against its frame: the force on i is −k·x − c·ẋ (the point stays,
                 // the body moves).
-                let vi = ws.seen_vel[c.bi];
                 let f = -stiffness * qi[0] - damping * vi[0];
                 ws.forces[c.bi][0] += f;
                 ws.signals[c.k] = f;
-                return;
             }
-        };
-        ws.signals[c.k] = signal;
-        let fj = sub(cross(rotation, force), force);
-        let sides = [
-            (c.bi, c.wheelset_i, qi, c.ai, force),
-            (c.bj, c.wheelset_j, qj, c.aj, fj),
-        ];
-        match couple {
-            Some(couple) => {
-                let couple_j = sub(couple, cross(rotation, couple));
-                for ((b, wheelset, q, a, f), cp) in sides.into_iter().zip([couple, couple_j]) {
-                    let m = add(cross(add(a, cross([q[3], q[4], q[5]], a)), f), cp);
-                    apply(&mut ws.forces[b], f, m, wheelset);
-                }
-            }
-            None => {
-                for (b, wheelset, q, a, f) in sides {
-                    let m = cross(add(a, cross([q[3], q[4], q[5]], a)), f);
-                    apply(&mut ws.forces[b], f, m, wheelset);
-                }
-            }
+            Fast::Shear { .. }
+            | Fast::Stop { .. }
+            | Fast::Friction { .. }
+            | Fast::Spring { .. } => {}
         }
     }
 
@@ -871,28 +743,6 @@ impl Model {
         Ok(())
     }
 
-    /// A friction element's law at the current loads: N = max(0, N₀ + Σ c_k·(F_k − F_k,static)),
-    /// the limit μN.
-    fn stick_slip(
-        &self,
-        friction: f64,
-        normal: f64,
-        stick: f64,
-        links: &[(usize, f64)],
-        ws: &Workspace,
-    ) -> StickSlip {
-        let n = (normal
-            + links
-                .iter()
-                .map(|&(l, c)| c * (ws.signals[l] - self.static_signals[l]))
-                .sum::<f64>())
-        .max(0.0);
-        StickSlip {
-            stick,
-            limit: friction * n,
-        }
-    }
-
     /// Every body's displacements and rates as the force elements see them.
     fn seen(&self, pos: &[f64], vel: &[f64]) -> (Vec<[f64; DOF]>, Vec<[f64; DOF]>) {
         let of = |values: &[f64]| {
@@ -963,39 +813,7 @@ impl Model {
         }
         let nb = self.bodies.len();
         let (head, slider) = state.split_at_mut(2 * DOF * nb);
-        let pos = &head[..DOF * nb];
-        for c in &self.compiled {
-            let Fast::Friction {
-                axes,
-                n,
-                friction,
-                normal,
-                stick,
-                links,
-                offset,
-            } = c.fast
-            else {
-                continue;
-            };
-            let law = self.stick_slip(
-                friction,
-                normal,
-                stick,
-                &self.compiled_links[links.0..links.1],
-                ws,
-            );
-            let qi = body_state(pos, c.bi, c.wheelset_i);
-            let qj = body_state(pos, c.bj, c.wheelset_j);
-            let delta = c.deflection(&qi, &qj, ws.relative[c.pair]);
-            let mut u = [0.0; 2];
-            let mut z = [0.0; 2];
-            for m in 0..n {
-                u[m] = delta[axes[m]];
-                z[m] = slider[offset + m];
-            }
-            let projected = law.project(u, z, n);
-            slider[offset..offset + n].copy_from_slice(&projected[..n]);
-        }
+        self.project_batches(&head[..DOF * nb], slider, ws);
     }
 
     /// The signals of the last evaluation (element k's axial, stop or friction force) [N].
@@ -1071,25 +889,6 @@ enum Fast {
 }
 
 impl Compiled {
-    /// The deflection δ in frame i from the bodies' seen displacements and the pair's relative
-    /// frame (offset, rotation): the formula of [`Model::kinematics`], operation for operation.
-    #[inline]
-    fn deflection(
-        &self,
-        qi: &[f64; DOF],
-        qj: &[f64; DOF],
-        (offset, rotation): ([f64; 3], [f64; 3]),
-    ) -> [f64; 3] {
-        let turn_j = cross([qj[3], qj[4], qj[5]], self.aj);
-        let turn_i = cross([qi[3], qi[4], qi[5]], self.ai);
-        let moved_j = add([qj[0], qj[1], qj[2]], turn_j);
-        let rj = add(self.pj, moved_j);
-        add(
-            add(offset, sub(moved_j, add([qi[0], qi[1], qi[2]], turn_i))),
-            cross(rotation, rj),
-        )
-    }
-
     fn new(
         k: usize,
         e: &Element,
@@ -1341,27 +1140,6 @@ fn faded(rails: Rails, fade: Option<(f64, f64)>, s: f64) -> Rails {
         position: rails.position.map(|p| w * p),
         slope: std::array::from_fn(|k| w * rails.slope[k] + dw * rails.position[k]),
     }
-}
-
-/// A stop's force magnitude at a penetration `p` [m] beyond its clearance (negative while open):
-/// the ramp F₀ + k·p, never negative, joined to 0 by a parabola over the force band
-/// |F₀ + k·p| < W/2, W = k·w (C¹, and exactly the ramp once F₀ + k·p ≥ W/2), plus
-/// (k₂ − k)·(p − t₂) beyond the solid travel t₂.
-fn stop_force(p: f64, k: f64, preload: f64, w: f64, solid: Option<(f64, f64)>) -> f64 {
-    let x = preload + k * p;
-    let band = k * w;
-    let ramp = if x >= 0.5 * band {
-        x
-    } else if x > -0.5 * band {
-        (x + 0.5 * band).powi(2) / (2.0 * band)
-    } else {
-        0.0
-    };
-    let hard = match solid {
-        Some((k2, travel)) if p > travel => (k2 - k) * (p - travel),
-        _ => 0.0,
-    };
-    ramp + hard
 }
 
 /// Checks an element's parameters: (key, expected, value) of the first bad one.

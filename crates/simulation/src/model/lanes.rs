@@ -1,0 +1,1074 @@
+//! The force elements four at a time.
+//!
+//! The shear springs, bumpstops, friction elements and spring–dampers of a model are grouped at
+//! assembly into [`Batch`]es of up to [`LANES`] elements of one kind (a stop's axis, a friction
+//! element's axes alike within a batch) that join the same two bodies, and each batch is
+//! evaluated side by side in four lanes: 256-bit vectors where the machine has AVX2
+//! ([`pulp::x86::V3`]), four scalars otherwise ([`Portable`]). Each lane performs the IEEE-754
+//! operations of the element formulas of [`super`] (the deflection of
+//! `Model::kinematics`, the kinds' laws, the force and its moment about both centres
+//! of gravity) in the same order, never a fused multiply–add, so both give the same bits.
+//!
+//! The lanes of a batch share their bodies, whose state is broadcast rather than gathered, and
+//! their forces and moments are added to the two bodies lane by lane. The order of evaluation
+//! (and so of the sums) is: rotational springs and anchors in element order, then the batches,
+//! the groups of one kind and body pair in order of their first element, the friction elements'
+//! after all the others' (their loads read the others' signals). Unused lanes of a group's last
+//! batch repeat its first element and are dropped.
+
+use super::{DOF, Fast, Model, Workspace};
+
+/// Elements evaluated side by side.
+pub(super) const LANES: usize = 4;
+
+/// One value per lane.
+type Lanes = [f64; LANES];
+
+/// Four lanes and the arithmetic of the elements: 256-bit vectors where the machine has AVX2,
+/// four scalars otherwise; both give the same bits (module docs).
+trait Quad: Copy {
+    /// Four f64.
+    type V: Copy;
+    /// Four lane conditions.
+    type M: Copy;
+    fn load(self, a: Lanes) -> Self::V;
+    fn store(self, v: Self::V) -> Lanes;
+    fn splat(self, x: f64) -> Self::V;
+    fn add(self, a: Self::V, b: Self::V) -> Self::V;
+    fn sub(self, a: Self::V, b: Self::V) -> Self::V;
+    fn mul(self, a: Self::V, b: Self::V) -> Self::V;
+    fn div(self, a: Self::V, b: Self::V) -> Self::V;
+    fn abs(self, a: Self::V) -> Self::V;
+    fn sqrt(self, a: Self::V) -> Self::V;
+    fn lt(self, a: Self::V, b: Self::V) -> Self::M;
+    fn le(self, a: Self::V, b: Self::V) -> Self::M;
+    fn eq(self, a: Self::V, b: Self::V) -> Self::M;
+    fn and(self, a: Self::M, b: Self::M) -> Self::M;
+    fn or(self, a: Self::M, b: Self::M) -> Self::M;
+    fn not(self, a: Self::M) -> Self::M;
+    /// Whether `m` holds in any lane.
+    fn any(self, m: Self::M) -> bool;
+    /// `a` where `m` holds, else `b`.
+    fn select(self, m: Self::M, a: Self::V, b: Self::V) -> Self::V;
+}
+
+/// Four scalars: the [`Quad`] of machines without AVX2.
+#[derive(Debug, Clone, Copy)]
+struct Portable;
+
+impl Quad for Portable {
+    type V = Lanes;
+    type M = [bool; LANES];
+    #[inline(always)]
+    fn load(self, a: Lanes) -> Lanes {
+        a
+    }
+    #[inline(always)]
+    fn store(self, v: Lanes) -> Lanes {
+        v
+    }
+    #[inline(always)]
+    fn splat(self, x: f64) -> Lanes {
+        [x; LANES]
+    }
+    #[inline(always)]
+    fn add(self, a: Lanes, b: Lanes) -> Lanes {
+        std::array::from_fn(|k| a[k] + b[k])
+    }
+    #[inline(always)]
+    fn sub(self, a: Lanes, b: Lanes) -> Lanes {
+        std::array::from_fn(|k| a[k] - b[k])
+    }
+    #[inline(always)]
+    fn mul(self, a: Lanes, b: Lanes) -> Lanes {
+        std::array::from_fn(|k| a[k] * b[k])
+    }
+    #[inline(always)]
+    fn div(self, a: Lanes, b: Lanes) -> Lanes {
+        std::array::from_fn(|k| a[k] / b[k])
+    }
+    #[inline(always)]
+    fn abs(self, a: Lanes) -> Lanes {
+        a.map(f64::abs)
+    }
+    #[inline(always)]
+    fn sqrt(self, a: Lanes) -> Lanes {
+        a.map(f64::sqrt)
+    }
+    #[inline(always)]
+    fn lt(self, a: Lanes, b: Lanes) -> [bool; LANES] {
+        std::array::from_fn(|k| a[k] < b[k])
+    }
+    #[inline(always)]
+    fn le(self, a: Lanes, b: Lanes) -> [bool; LANES] {
+        std::array::from_fn(|k| a[k] <= b[k])
+    }
+    #[inline(always)]
+    #[allow(clippy::float_cmp)] // the scalar formulas' exact tests
+    fn eq(self, a: Lanes, b: Lanes) -> [bool; LANES] {
+        std::array::from_fn(|k| a[k] == b[k])
+    }
+    #[inline(always)]
+    fn and(self, a: [bool; LANES], b: [bool; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|k| a[k] && b[k])
+    }
+    #[inline(always)]
+    fn or(self, a: [bool; LANES], b: [bool; LANES]) -> [bool; LANES] {
+        std::array::from_fn(|k| a[k] || b[k])
+    }
+    #[inline(always)]
+    fn not(self, a: [bool; LANES]) -> [bool; LANES] {
+        a.map(|x| !x)
+    }
+    #[inline(always)]
+    fn any(self, m: [bool; LANES]) -> bool {
+        m.iter().any(|&x| x)
+    }
+    #[inline(always)]
+    fn select(self, m: [bool; LANES], a: Lanes, b: Lanes) -> Lanes {
+        std::array::from_fn(|k| if m[k] { a[k] } else { b[k] })
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Quad for pulp::x86::V3 {
+    type V = pulp::f64x4;
+    type M = pulp::m64x4;
+    #[inline(always)]
+    fn load(self, a: Lanes) -> pulp::f64x4 {
+        pulp::bytemuck::cast(a)
+    }
+    #[inline(always)]
+    fn store(self, v: pulp::f64x4) -> Lanes {
+        pulp::bytemuck::cast(v)
+    }
+    #[inline(always)]
+    fn splat(self, x: f64) -> pulp::f64x4 {
+        self.splat_f64x4(x)
+    }
+    #[inline(always)]
+    fn add(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::f64x4 {
+        self.add_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn sub(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::f64x4 {
+        self.sub_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn mul(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::f64x4 {
+        self.mul_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn div(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::f64x4 {
+        self.div_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn abs(self, a: pulp::f64x4) -> pulp::f64x4 {
+        self.abs_f64x4(a)
+    }
+    #[inline(always)]
+    fn sqrt(self, a: pulp::f64x4) -> pulp::f64x4 {
+        self.sqrt_f64x4(a)
+    }
+    #[inline(always)]
+    fn lt(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::m64x4 {
+        self.cmp_lt_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn le(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::m64x4 {
+        self.cmp_le_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn eq(self, a: pulp::f64x4, b: pulp::f64x4) -> pulp::m64x4 {
+        self.cmp_eq_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn and(self, a: pulp::m64x4, b: pulp::m64x4) -> pulp::m64x4 {
+        self.and_m64x4(a, b)
+    }
+    #[inline(always)]
+    fn or(self, a: pulp::m64x4, b: pulp::m64x4) -> pulp::m64x4 {
+        self.or_m64x4(a, b)
+    }
+    #[inline(always)]
+    fn not(self, a: pulp::m64x4) -> pulp::m64x4 {
+        self.not_m64x4(a)
+    }
+    #[inline(always)]
+    fn any(self, m: pulp::m64x4) -> bool {
+        self.avx._mm256_movemask_pd(pulp::bytemuck::cast(m)) != 0
+    }
+    #[inline(always)]
+    fn select(self, m: pulp::m64x4, a: pulp::f64x4, b: pulp::f64x4) -> pulp::f64x4 {
+        self.select_f64x4(m, a, b)
+    }
+}
+
+/// Three components, one vector each.
+type V3<Q> = [<Q as Quad>::V; 3];
+
+/// What a kind's law gives a batch: the force, the signal, the couple (shear springs), and the
+/// value whose zero means that the element adds nothing (stops, friction).
+type Law<Q> = (V3<Q>, <Q as Quad>::V, Option<V3<Q>>, Option<<Q as Quad>::V>);
+
+#[inline(always)]
+fn add3<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>) -> V3<Q> {
+    [q.add(a[0], b[0]), q.add(a[1], b[1]), q.add(a[2], b[2])]
+}
+
+#[inline(always)]
+fn sub3<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>) -> V3<Q> {
+    [q.sub(a[0], b[0]), q.sub(a[1], b[1]), q.sub(a[2], b[2])]
+}
+
+#[inline(always)]
+fn scale3<Q: Quad>(q: Q, a: V3<Q>, k: Q::V) -> V3<Q> {
+    [q.mul(a[0], k), q.mul(a[1], k), q.mul(a[2], k)]
+}
+
+#[inline(always)]
+fn dot3<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>) -> Q::V {
+    q.add(
+        q.add(q.mul(a[0], b[0]), q.mul(a[1], b[1])),
+        q.mul(a[2], b[2]),
+    )
+}
+
+#[inline(always)]
+fn cross3<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>) -> V3<Q> {
+    [
+        q.sub(q.mul(a[1], b[2]), q.mul(a[2], b[1])),
+        q.sub(q.mul(a[2], b[0]), q.mul(a[0], b[2])),
+        q.sub(q.mul(a[0], b[1]), q.mul(a[1], b[0])),
+    ]
+}
+
+#[inline(always)]
+fn load3<Q: Quad>(q: Q, a: &[Lanes; 3]) -> V3<Q> {
+    [q.load(a[0]), q.load(a[1]), q.load(a[2])]
+}
+
+/// Up to [`LANES`] elements of one kind, their data by field and lane.
+#[derive(Debug, Clone)]
+pub(super) struct Batch {
+    /// Lanes in use (1 to [`LANES`]); the others repeat lane 0.
+    count: usize,
+    /// Each lane's element index (its signal).
+    k: [usize; LANES],
+    /// The bodies every lane joins, their pair, and whether each is a wheelset.
+    bi: usize,
+    bj: usize,
+    pair: usize,
+    wheelset_i: bool,
+    wheelset_j: bool,
+    /// Attachments relative to the centres of gravity, body j's in its frame [m].
+    ai: [Lanes; 3],
+    aj: [Lanes; 3],
+    pj: [Lanes; 3],
+    kind: Kind,
+}
+
+/// The kind of a [`Batch`] and its parameters by lane (units as [`super::ElementKind`]).
+#[derive(Debug, Clone)]
+enum Kind {
+    Shear {
+        shear: [Lanes; 2],
+        axial: Lanes,
+        free_length: Lanes,
+        unit: [Lanes; 3],
+        length: Lanes,
+        span: [Lanes; 3],
+    },
+    Stop {
+        axis: usize,
+        /// The clearance on the negative side, negated, and on the positive side [m].
+        low: Lanes,
+        high: Lanes,
+        stiffness: Lanes,
+        preload: Lanes,
+        smoothing: Lanes,
+        /// Solid stiffness [N/m] and travel [m] (+∞ travel: no solid).
+        solid_stiffness: Lanes,
+        solid_travel: Lanes,
+    },
+    Friction {
+        axes: [usize; 2],
+        n: usize,
+        friction: Lanes,
+        normal: Lanes,
+        stick: Lanes,
+        /// The load links by link and lane: the linked element, c_k [-], and 1 where the lane
+        /// has that link (0: none, the term left out).
+        links: Vec<([usize; LANES], Lanes, Lanes)>,
+        offset: [usize; LANES],
+    },
+    Spring {
+        stiffness: [Lanes; 3],
+        damping: [Lanes; 3],
+        preload: [Lanes; 3],
+    },
+}
+
+/// The batches of a model: the elements before the friction elements (whose loads read their
+/// signals), then the friction elements.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Batches {
+    pub(super) before: Vec<Batch>,
+    pub(super) friction: Vec<Batch>,
+}
+
+/// What the elements of one batch share: (kind, a stop's axis or a friction element's number
+/// of axes, its axes, the body pair).
+type Key = (u8, usize, usize, usize, usize);
+
+/// An element's [`Key`]; `None` for the kinds evaluated one by one.
+fn key(fast: &Fast, pair: usize) -> Option<Key> {
+    match *fast {
+        Fast::Shear { .. } => Some((0, 0, 0, 0, pair)),
+        Fast::Stop { axis, .. } => Some((1, axis, 0, 0, pair)),
+        Fast::Friction { axes, n, .. } => Some((2, n, axes[0], axes[1], pair)),
+        Fast::Spring { .. } => Some((3, 0, 0, 0, pair)),
+        Fast::Rotational { .. } | Fast::Anchor { .. } => None,
+    }
+}
+
+impl Batches {
+    /// Groups the compiled elements (module docs).
+    pub(super) fn new(compiled: &[super::Compiled], links: &[(usize, f64)]) -> Self {
+        let mut groups: Vec<(Key, Vec<usize>)> = Vec::new();
+        for (slot, c) in compiled.iter().enumerate() {
+            let Some(key) = key(&c.fast, c.pair) else {
+                continue;
+            };
+            match groups.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, slots)) => slots.push(slot),
+                None => groups.push((key, vec![slot])),
+            }
+        }
+        let mut out = Self::default();
+        for (key, slots) in groups {
+            for chunk in slots.chunks(LANES) {
+                let batch = Batch::new(compiled, links, chunk);
+                if key.0 == 2 {
+                    out.friction.push(batch);
+                } else {
+                    out.before.push(batch);
+                }
+            }
+        }
+        out
+    }
+}
+
+impl Batch {
+    /// The batch of the compiled elements at `slots` (1 to [`LANES`], one [`Key`]).
+    fn new(compiled: &[super::Compiled], all_links: &[(usize, f64)], slots: &[usize]) -> Self {
+        let lane = |l: usize| &compiled[slots[if l < slots.len() { l } else { 0 }]];
+        let by3 = |f: &dyn Fn(&super::Compiled) -> [f64; 3]| -> [Lanes; 3] {
+            std::array::from_fn(|a| std::array::from_fn(|l| f(lane(l))[a]))
+        };
+        let index = |f: &dyn Fn(&super::Compiled) -> usize| -> [usize; LANES] {
+            std::array::from_fn(|l| f(lane(l)))
+        };
+        let kind = match lane(0).fast {
+            Fast::Shear { .. } => {
+                let get = |l: usize| match lane(l).fast {
+                    Fast::Shear {
+                        shear,
+                        axial,
+                        free_length,
+                        unit,
+                        length,
+                        span,
+                    } => (shear, axial, free_length, unit, length, span),
+                    _ => unreachable!("a batch holds one kind"),
+                };
+                Kind::Shear {
+                    shear: std::array::from_fn(|a| std::array::from_fn(|l| get(l).0[a])),
+                    axial: std::array::from_fn(|l| get(l).1),
+                    free_length: std::array::from_fn(|l| get(l).2),
+                    unit: std::array::from_fn(|a| std::array::from_fn(|l| get(l).3[a])),
+                    length: std::array::from_fn(|l| get(l).4),
+                    span: std::array::from_fn(|a| std::array::from_fn(|l| get(l).5[a])),
+                }
+            }
+            Fast::Stop { axis, .. } => {
+                let get = |l: usize| match lane(l).fast {
+                    Fast::Stop {
+                        clearance,
+                        stiffness,
+                        preload,
+                        smoothing,
+                        solid,
+                        ..
+                    } => (clearance, stiffness, preload, smoothing, solid),
+                    _ => unreachable!("a batch holds one kind"),
+                };
+                Kind::Stop {
+                    axis,
+                    low: std::array::from_fn(|l| -get(l).0.0),
+                    high: std::array::from_fn(|l| get(l).0.1),
+                    stiffness: std::array::from_fn(|l| get(l).1),
+                    preload: std::array::from_fn(|l| get(l).2),
+                    smoothing: std::array::from_fn(|l| get(l).3),
+                    solid_stiffness: std::array::from_fn(|l| get(l).4.map_or(0.0, |s| s.0)),
+                    solid_travel: std::array::from_fn(|l| get(l).4.map_or(f64::INFINITY, |s| s.1)),
+                }
+            }
+            Fast::Friction { axes, n, .. } => {
+                let get = |l: usize| match lane(l).fast {
+                    Fast::Friction {
+                        friction,
+                        normal,
+                        stick,
+                        links,
+                        offset,
+                        ..
+                    } => (friction, normal, stick, links, offset),
+                    _ => unreachable!("a batch holds one kind"),
+                };
+                Kind::Friction {
+                    axes,
+                    n,
+                    friction: std::array::from_fn(|l| get(l).0),
+                    normal: std::array::from_fn(|l| get(l).1),
+                    stick: std::array::from_fn(|l| get(l).2),
+                    links: {
+                        let of = |l: usize| {
+                            let (from, to) = get(l).3;
+                            &all_links[from..to]
+                        };
+                        let most = (0..LANES).map(|l| of(l).len()).max().unwrap_or(0);
+                        (0..most)
+                            .map(|m| {
+                                let at = |l: usize| of(l).get(m).copied();
+                                (
+                                    std::array::from_fn(|l| at(l).map_or(0, |x| x.0)),
+                                    std::array::from_fn(|l| at(l).map_or(0.0, |x| x.1)),
+                                    std::array::from_fn(
+                                        |l| if at(l).is_some() { 1.0 } else { 0.0 },
+                                    ),
+                                )
+                            })
+                            .collect()
+                    },
+                    offset: std::array::from_fn(|l| get(l).4),
+                }
+            }
+            Fast::Spring { .. } => {
+                let get = |l: usize| match lane(l).fast {
+                    Fast::Spring {
+                        stiffness,
+                        damping,
+                        preload,
+                    } => (stiffness, damping, preload),
+                    _ => unreachable!("a batch holds one kind"),
+                };
+                Kind::Spring {
+                    stiffness: std::array::from_fn(|a| std::array::from_fn(|l| get(l).0[a])),
+                    damping: std::array::from_fn(|a| std::array::from_fn(|l| get(l).1[a])),
+                    preload: std::array::from_fn(|a| std::array::from_fn(|l| get(l).2[a])),
+                }
+            }
+            Fast::Rotational { .. } | Fast::Anchor { .. } => {
+                unreachable!("rotational springs and anchors are not batched")
+            }
+        };
+        let first = lane(0);
+        Self {
+            count: slots.len(),
+            k: index(&|c| c.k),
+            bi: first.bi,
+            bj: first.bj,
+            pair: first.pair,
+            wheelset_i: first.wheelset_i,
+            wheelset_j: first.wheelset_j,
+            ai: by3(&|c| c.ai),
+            aj: by3(&|c| c.aj),
+            pj: by3(&|c| c.pj),
+            kind,
+        }
+    }
+}
+
+/// A stop's force magnitude at a penetration `p` [m] beyond its clearance (negative while open),
+/// lane by lane: the ramp F₀ + k·p, never negative, joined to 0 by a parabola over the force
+/// band |F₀ + k·p| < W/2, W = k·w (C¹, and exactly the ramp once F₀ + k·p ≥ W/2), plus
+/// (k₂ − k)·(p − t₂) beyond the solid travel t₂. Every branch is computed
+/// and the taken one kept.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn stop_force<Q: Quad>(
+    q: Q,
+    p: Q::V,
+    k: Q::V,
+    preload: Q::V,
+    w: Q::V,
+    solid_stiffness: Q::V,
+    solid_travel: Q::V,
+) -> Q::V {
+    let zero = q.splat(0.0);
+    let x = q.add(preload, q.mul(k, p));
+    let band = q.mul(k, w);
+    let half = q.mul(q.splat(0.5), band);
+    let above = q.le(half, x);
+    let inside = q.lt(q.mul(q.splat(-0.5), band), x);
+    // The parabola (and its division) only where a lane is in the band.
+    let below = if q.any(q.and(inside, q.not(above))) {
+        let rise = q.add(x, half);
+        let parabola = q.div(q.mul(rise, rise), q.mul(q.splat(2.0), band));
+        q.select(inside, parabola, zero)
+    } else {
+        zero
+    };
+    let ramp = q.select(above, x, below);
+    let hard = q.select(
+        q.lt(solid_travel, p),
+        q.mul(q.sub(solid_stiffness, k), q.sub(p, solid_travel)),
+        zero,
+    );
+    q.add(ramp, hard)
+}
+
+/// A body's displacement (or rate) and rotation (or angular rate), in every lane.
+#[inline(always)]
+fn body<Q: Quad>(q: Q, x: &[f64; DOF]) -> (V3<Q>, V3<Q>) {
+    (
+        [q.splat(x[0]), q.splat(x[1]), q.splat(x[2])],
+        [q.splat(x[3]), q.splat(x[4]), q.splat(x[5])],
+    )
+}
+
+/// A vector in every lane.
+#[inline(always)]
+fn splat3<Q: Quad>(q: Q, x: [f64; 3]) -> V3<Q> {
+    [q.splat(x[0]), q.splat(x[1]), q.splat(x[2])]
+}
+
+/// Each lane's deflection δ ([`Model::kinematics`]) from the bodies' seen
+/// displacements and the pair's relative frame, with the turns θ × a of both attachments and
+/// the relative rotation (which the forces' application reuses).
+#[inline(always)]
+fn deflection<Q: Quad>(
+    q: Q,
+    b: &Batch,
+    state_i: &[f64; DOF],
+    state_j: &[f64; DOF],
+    (offset, rotation): ([f64; 3], [f64; 3]),
+) -> (V3<Q>, V3<Q>, V3<Q>, V3<Q>) {
+    let (ui, thi) = body(q, state_i);
+    let (uj, thj) = body(q, state_j);
+    let (offset, rotation) = (splat3(q, offset), splat3(q, rotation));
+    let (ai, aj, pj) = (load3(q, &b.ai), load3(q, &b.aj), load3(q, &b.pj));
+    let turn_j = cross3(q, thj, aj);
+    let turn_i = cross3(q, thi, ai);
+    let moved_j = add3(q, uj, turn_j);
+    let rj = add3(q, pj, moved_j);
+    let delta = add3(
+        q,
+        add3(q, offset, sub3(q, moved_j, add3(q, ui, turn_i))),
+        cross3(q, rotation, rj),
+    );
+    (delta, turn_i, turn_j, rotation)
+}
+
+/// The deflection's rate (`Model::kinematics`), without the frames' own rates.
+#[inline(always)]
+fn rate<Q: Quad>(
+    q: Q,
+    vel: &[[f64; DOF]],
+    b: &Batch,
+    ai: V3<Q>,
+    aj: V3<Q>,
+    rotation: V3<Q>,
+) -> V3<Q> {
+    let (vi, wi) = body(q, &vel[b.bi]);
+    let (vj, wj) = body(q, &vel[b.bj]);
+    let vri = add3(q, vi, cross3(q, wi, ai));
+    let vrj = add3(q, vj, cross3(q, wj, aj));
+    sub3(q, add3(q, vrj, cross3(q, rotation, vrj)), vri)
+}
+
+/// The stick force k_s·(u − z) of slider `m` of each lane.
+#[inline(always)]
+fn trial<Q: Quad>(
+    q: Q,
+    stick: Q::V,
+    u: Q::V,
+    slider: &[f64],
+    offset: &[usize; LANES],
+    m: usize,
+) -> Q::V {
+    let z = q.load(std::array::from_fn(|l| slider[offset[l] + m]));
+    q.mul(stick, q.sub(u, z))
+}
+
+#[inline(always)]
+fn store3<Q: Quad>(q: Q, v: V3<Q>) -> [Lanes; 3] {
+    [q.store(v[0]), q.store(v[1]), q.store(v[2])]
+}
+
+/// [`Model::all_batches`] on AVX2, for [`pulp::x86::V3::vectorize`]: a closure would be
+/// compiled without the target features and could not inline the vector operations; this
+/// `call`, always inlined, takes them from `vectorize`'s function.
+#[cfg(target_arch = "x86_64")]
+struct Avx2<'a> {
+    model: &'a Model,
+    v3: pulp::x86::V3,
+    slider: &'a [f64],
+    statics: bool,
+    ws: &'a mut Workspace,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for Avx2<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn call(self) {
+        self.model
+            .all_batches(self.v3, self.slider, self.statics, self.ws);
+    }
+}
+
+/// [`Model::all_projections`] on AVX2 (as [`Avx2`]).
+#[cfg(target_arch = "x86_64")]
+struct Avx2Projection<'a> {
+    model: &'a Model,
+    v3: pulp::x86::V3,
+    pos: &'a [f64],
+    slider: &'a mut [f64],
+    ws: &'a Workspace,
+}
+
+#[cfg(target_arch = "x86_64")]
+impl pulp::NullaryFnOnce for Avx2Projection<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn call(self) {
+        self.model
+            .all_projections(self.v3, self.pos, self.slider, self.ws);
+    }
+}
+
+impl Model {
+    /// Each lane's friction limit μN, N = max(0, N₀ + Σ c_k·(F_k − F_k,static))
+    /// ([`Model::stick_slip`]: the same sum, link by link from −0).
+    #[inline(always)]
+    fn limit<Q: Quad>(
+        &self,
+        q: Q,
+        friction: &Lanes,
+        normal: &Lanes,
+        links: &[([usize; LANES], Lanes, Lanes)],
+        signals: &[f64],
+    ) -> Q::V {
+        let zero = q.splat(0.0);
+        let mut sum = q.splat(-0.0);
+        for (k, c, has) in links {
+            let signal = q.load(std::array::from_fn(|l| signals[k[l]]));
+            let reference = q.load(std::array::from_fn(|l| self.static_signals[k[l]]));
+            let term = q.add(sum, q.mul(q.load(*c), q.sub(signal, reference)));
+            sum = q.select(q.lt(zero, q.load(*has)), term, sum);
+        }
+        // f64::max(x, 0): x where x > 0, else 0 (NaN included).
+        let n = q.add(q.load(*normal), sum);
+        q.mul(q.load(*friction), q.select(q.lt(zero, n), n, zero))
+    }
+
+    /// The return mapping of every friction element ([`Model::project_sliders`]) at the bodies'
+    /// displacements `pos`, with the loads and relative frames of the last evaluation in `ws`.
+    pub(super) fn project_batches(&self, pos: &[f64], slider: &mut [f64], ws: &Workspace) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            v3.vectorize(Avx2Projection {
+                model: self,
+                v3,
+                pos,
+                slider,
+                ws,
+            });
+            return;
+        }
+        self.all_projections(Portable, pos, slider, ws);
+    }
+
+    #[inline(always)]
+    fn all_projections<Q: Quad>(&self, q: Q, pos: &[f64], slider: &mut [f64], ws: &Workspace) {
+        let zero = q.splat(0.0);
+        for b in &self.batches.friction {
+            let Kind::Friction {
+                axes,
+                n,
+                friction,
+                normal,
+                stick,
+                links,
+                offset,
+            } = &b.kind
+            else {
+                continue;
+            };
+            let state_i = super::body_state(pos, b.bi, b.wheelset_i);
+            let state_j = super::body_state(pos, b.bj, b.wheelset_j);
+            let (delta, _, _, _) = deflection(q, b, &state_i, &state_j, ws.relative[b.pair]);
+            let limit = self.limit(q, friction, normal, links, &ws.signals);
+            let stick = q.load(*stick);
+            // `StickSlip::project`: the trial force on the first n axes, 0 beyond.
+            let mut u = [zero; 2];
+            let mut z = [zero; 2];
+            let mut t = [zero; 2];
+            for m in 0..*n {
+                u[m] = delta[axes[m]];
+                z[m] = q.load(std::array::from_fn(|l| slider[offset[l] + m]));
+                t[m] = q.mul(stick, q.sub(u[m], z[m]));
+            }
+            let size = q.sqrt(q.add(q.mul(t[0], t[0]), q.mul(t[1], t[1])));
+            let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
+            let keep = q.div(limit, size);
+            for m in 0..*n {
+                let moved = q.sub(u[m], q.div(q.mul(t[m], keep), stick));
+                let out = q.store(q.select(saturated, moved, z[m]));
+                for l in 0..b.count {
+                    slider[offset[l] + m] = out[l];
+                }
+            }
+        }
+    }
+
+    /// Evaluates every batch (module docs): signals and slider rates into `ws`, forces and
+    /// moments added to `ws.forces`; in `statics`, friction elements carry nothing.
+    pub(super) fn batched_forces(&self, slider: &[f64], statics: bool, ws: &mut Workspace) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(v3) = pulp::x86::V3::try_new() {
+            v3.vectorize(Avx2 {
+                model: self,
+                v3,
+                slider,
+                statics,
+                ws,
+            });
+            return;
+        }
+        self.all_batches(Portable, slider, statics, ws);
+    }
+
+    #[inline(always)]
+    fn all_batches<Q: Quad>(&self, q: Q, slider: &[f64], statics: bool, ws: &mut Workspace) {
+        for b in &self.batches.before {
+            self.batch(q, b, slider, ws);
+        }
+        if statics {
+            for b in &self.batches.friction {
+                for l in 0..b.count {
+                    ws.signals[b.k[l]] = 0.0;
+                }
+            }
+        } else {
+            for b in &self.batches.friction {
+                self.batch(q, b, slider, ws);
+            }
+        }
+    }
+
+    /// One batch: the deflection, the kind's law, the forces and moments on both bodies.
+    #[inline(always)]
+    #[allow(clippy::too_many_lines)]
+    fn batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
+        // (No closure calls the vector operations: a closure is compiled without the target
+        // features of the function it is written in, and could not inline them.)
+        let zero = q.splat(0.0);
+        let (ai, aj) = (load3(q, &b.ai), load3(q, &b.aj));
+        let (delta, turn_i, turn_j, rotation) = deflection(
+            q,
+            b,
+            &ws.seen_pos[b.bi],
+            &ws.seen_pos[b.bj],
+            ws.relative[b.pair],
+        );
+        let mut slider_rates: Option<([usize; LANES], usize, [Lanes; 2])> = None;
+        let (force, signal, couple, test): Law<Q> = match &b.kind {
+            Kind::Shear {
+                shear,
+                axial,
+                free_length,
+                unit,
+                length,
+                span,
+            } => {
+                let unit = load3(q, unit);
+                let free_length = q.load(*free_length);
+                let along = dot3(q, delta, unit);
+                let length = q.sub(q.load(*length), along);
+                let compression = q.select(
+                    q.lt(length, free_length),
+                    q.mul(q.load(*axial), q.sub(free_length, length)),
+                    zero,
+                );
+                let across = sub3(q, delta, scale3(q, unit, along));
+                let f = add3(
+                    q,
+                    [
+                        q.mul(q.load(shear[0]), across[0]),
+                        q.mul(q.load(shear[1]), across[1]),
+                        zero,
+                    ],
+                    scale3(q, unit, compression),
+                );
+                let length_vector = sub3(q, load3(q, span), delta);
+                let couple = scale3(q, cross3(q, length_vector, f), q.splat(-0.5));
+                (f, compression, Some(couple), None)
+            }
+            Kind::Stop {
+                axis,
+                low,
+                high,
+                stiffness,
+                preload,
+                smoothing,
+                solid_stiffness,
+                solid_travel,
+            } => {
+                let d = delta[*axis];
+                let (k, f0, w) = (q.load(*stiffness), q.load(*preload), q.load(*smoothing));
+                let (k2, t2) = (q.load(*solid_stiffness), q.load(*solid_travel));
+                let positive = stop_force(q, q.sub(d, q.load(*high)), k, f0, w, k2, t2);
+                let negative = stop_force(q, q.sub(q.load(*low), d), k, f0, w, k2, t2);
+                let mut f = [zero; 3];
+                f[*axis] = q.sub(positive, negative);
+                (f, q.add(positive, negative), None, Some(f[*axis]))
+            }
+            Kind::Friction {
+                axes,
+                n,
+                friction,
+                normal,
+                stick,
+                links,
+                offset,
+            } => {
+                let limit = self.limit(q, friction, normal, links, &ws.signals);
+                let stick = q.load(*stick);
+                let rate = rate(q, &ws.seen_vel, b, ai, aj, rotation);
+                let mut f = [zero; 3];
+                if *n == 1 {
+                    // `StickSlip::force` and `slider_rate` on one axis: |t| for √(t² + 0²).
+                    let a = axes[0];
+                    let t = trial(q, stick, delta[a], slider, offset, 0);
+                    let size = q.abs(t);
+                    let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
+                    f[a] = q.select(saturated, q.mul(t, q.div(limit, size)), t);
+                    let loading = q.and(
+                        q.le(limit, size),
+                        q.or(q.eq(size, zero), q.le(zero, q.mul(t, rate[a]))),
+                    );
+                    let dz = q.store(q.select(loading, rate[a], zero));
+                    slider_rates = Some((*offset, 1, [dz, [0.0; LANES]]));
+                    let size = q.abs(f[a]);
+                    (f, size, None, Some(size))
+                } else {
+                    let t = [
+                        trial(q, stick, delta[axes[0]], slider, offset, 0),
+                        trial(q, stick, delta[axes[1]], slider, offset, 1),
+                    ];
+                    let size = q.sqrt(q.add(q.mul(t[0], t[0]), q.mul(t[1], t[1])));
+                    let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
+                    let keep = q.div(limit, size);
+                    let sizing = q.le(limit, size);
+                    let mut dz = [[0.0; LANES]; 2];
+                    for m in 0..2 {
+                        let a = axes[m];
+                        f[a] = q.select(saturated, q.mul(t[m], keep), t[m]);
+                        let loading = q.and(
+                            sizing,
+                            q.or(q.eq(size, zero), q.le(zero, q.mul(t[m], rate[a]))),
+                        );
+                        dz[m] = q.store(q.select(loading, rate[a], zero));
+                    }
+                    slider_rates = Some((*offset, 2, dz));
+                    let size = q.sqrt(dot3(q, f, f));
+                    (f, size, None, Some(size))
+                }
+            }
+            Kind::Spring {
+                stiffness,
+                damping,
+                preload,
+            } => {
+                let rate = rate(q, &ws.seen_vel, b, ai, aj, rotation);
+                let mut f = [zero; 3];
+                for a in 0..3 {
+                    f[a] = q.add(
+                        q.add(
+                            q.mul(q.load(stiffness[a]), delta[a]),
+                            q.mul(q.load(damping[a]), rate[a]),
+                        ),
+                        q.load(preload[a]),
+                    );
+                }
+                (f, f[2], None, None)
+            }
+        };
+        let signal = q.store(signal);
+        for (&k, &x) in b.k.iter().zip(&signal).take(b.count) {
+            ws.signals[k] = x;
+        }
+        if let Some((offset, n, dz)) = slider_rates {
+            for (l, &at) in offset.iter().enumerate().take(b.count) {
+                for (m, dz) in dz.iter().enumerate().take(n) {
+                    ws.slider_rates[at + m] = dz[l];
+                }
+            }
+        }
+        // An open stop or an unloaded friction element adds nothing; a batch of them, nothing
+        // to compute.
+        // (A store is a cast: it needs no target feature in a closure.)
+        let test = test.map(|t| q.store(t));
+        #[allow(clippy::float_cmp)]
+        let idle = |l: usize| test.is_some_and(|t| t[l] == 0.0);
+        if (0..b.count).all(idle) {
+            return;
+        }
+        // The force on body j (frame i) and the moments about both centres of gravity, the
+        // arms carried by the bodies' rotations (`turn_i`, `turn_j`).
+        let fj = sub3(q, cross3(q, rotation, force), force);
+        let arm_i = add3(q, ai, turn_i);
+        let arm_j = add3(q, aj, turn_j);
+        let (mi, mj) = match couple {
+            Some(couple) => {
+                let couple_j = sub3(q, couple, cross3(q, rotation, couple));
+                (
+                    add3(q, cross3(q, arm_i, force), couple),
+                    add3(q, cross3(q, arm_j, fj), couple_j),
+                )
+            }
+            None => (cross3(q, arm_i, force), cross3(q, arm_j, fj)),
+        };
+        let (force, fj, mi, mj) = (
+            store3(q, force),
+            store3(q, fj),
+            store3(q, mi),
+            store3(q, mj),
+        );
+        let (mut total_i, mut total_j) = (ws.forces[b.bi], ws.forces[b.bj]);
+        for l in 0..b.count {
+            if idle(l) {
+                continue;
+            }
+            let lane = |v: &[Lanes; 3]| [v[0][l], v[1][l], v[2][l]];
+            if b.bi == b.bj {
+                super::apply(&mut total_i, lane(&force), lane(&mi), b.wheelset_i);
+                super::apply(&mut total_i, lane(&fj), lane(&mj), b.wheelset_j);
+            } else {
+                super::apply(&mut total_i, lane(&force), lane(&mi), b.wheelset_i);
+                super::apply(&mut total_j, lane(&fj), lane(&mj), b.wheelset_j);
+            }
+        }
+        ws.forces[b.bi] = total_i;
+        if b.bi != b.bj {
+            ws.forces[b.bj] = total_j;
+        }
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use crate::file::{VehicleOptions, read};
+    use crate::geometry::{KNOT_SPACING, TrackGeometry};
+    use crate::model::TrackInput;
+    use proptest::prelude::*;
+    use raildyn_track::{CurveDirection, Element as TrackElement, Layout, TransitionShape};
+    use std::sync::OnceLock;
+
+    /// The Shimms wagon (Lenoir links with a failed one, so that friction loads differ) in
+    /// static equilibrium, and the freight paper's curve.
+    fn setup() -> &'static (Model, Vec<f64>, TrackGeometry) {
+        static SETUP: OnceLock<(Model, Vec<f64>, TrackGeometry)> = OnceLock::new();
+        SETUP.get_or_init(|| {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../fixtures/wagons/shimms-y21.toml");
+            let options = VehicleOptions {
+                lenoir_failure: Some("1L".to_owned()),
+                ..VehicleOptions::default()
+            };
+            let mut vehicle = read(&path, &options).expect("the fixture reads");
+            let statics =
+                crate::run::static_equilibrium(&mut vehicle.model).expect("statics converge");
+            let layout = Layout::new(
+                "curve",
+                1.435,
+                1.5,
+                &[
+                    TrackElement::Tangent { length: 50.0 },
+                    TrackElement::Transition {
+                        length: 60.0,
+                        shape: TransitionShape::Clothoid,
+                    },
+                    TrackElement::Curve {
+                        length: 200.0,
+                        radius: 250.0,
+                        direction: CurveDirection::Left,
+                        cant: 0.15,
+                    },
+                ],
+            )
+            .expect("a valid layout");
+            let geometry = TrackGeometry::new(&layout, KNOT_SPACING).expect("a valid geometry");
+            (vehicle.model, statics.state, geometry)
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The four lanes give the same bits in 256-bit vectors and in four scalars: every
+        /// body's forces, every signal and slider rate, and the projected sliders, at states
+        /// off the equilibrium (up to 3 mm, 3 mrad, 0.3 m/s, 0.3 rad/s; sliders up to 1 mm off)
+        /// anywhere from the tangent into the transition and the curve (where the frames turn).
+        #[test]
+        fn vectors_and_scalars_give_the_same_bits(
+            s in 40.0..280.0_f64,
+            offsets in proptest::collection::vec(-1.0..1.0_f64, 200),
+        ) {
+            let Some(v3) = pulp::x86::V3::try_new() else {
+                return Ok(()); // a machine without AVX2 runs the scalars only
+            };
+            let (model, rest, geometry) = setup();
+            let nb = model.bodies().len();
+            let mut state = rest.clone();
+            for (i, x) in state.iter_mut().enumerate() {
+                let o = offsets[i % offsets.len()];
+                *x += if i < DOF * nb {
+                    3e-3 * o
+                } else if i < 2 * DOF * nb {
+                    0.3 * o
+                } else {
+                    1e-3 * o
+                };
+            }
+            let track = TrackInput {
+                geometry,
+                irregularities: None,
+                speed: 25.0,
+                fade_in: None,
+            };
+            let mut ws = model.workspace();
+            model.forces(&track, s, &state, false, &mut ws).expect("on the tables");
+            let slider = &state[2 * DOF * nb..];
+            let (mut scalar, mut vector) = (ws.clone(), ws);
+            model.all_batches(Portable, slider, false, &mut scalar);
+            v3.vectorize(Avx2 { model, v3, slider, statics: false, ws: &mut vector });
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let flat = |f: &[[f64; DOF]]| bits(&f.concat());
+            prop_assert_eq!(flat(&scalar.forces), flat(&vector.forces));
+            prop_assert_eq!(bits(&scalar.signals), bits(&vector.signals));
+            prop_assert_eq!(bits(&scalar.slider_rates), bits(&vector.slider_rates));
+            let pos = &state[..DOF * nb];
+            let (mut z_scalar, mut z_vector) = (slider.to_vec(), slider.to_vec());
+            model.all_projections(Portable, pos, &mut z_scalar, &scalar);
+            v3.vectorize(Avx2Projection { model, v3, pos, slider: &mut z_vector, ws: &scalar });
+            prop_assert_eq!(bits(&z_scalar), bits(&z_vector));
+            // And the projection did something somewhere (sliders 1 mm off their stick range).
+            prop_assert!(z_scalar.iter().zip(slider).any(|(a, b)| a.to_bits() != b.to_bits()));
+        }
+    }
+}
