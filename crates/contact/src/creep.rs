@@ -264,6 +264,7 @@ impl Patch {
     /// ));
     /// # Ok::<(), ContactError>(())
     /// ```
+    #[inline]
     pub fn new(
         coefficients: CreepCoefficients,
         normal_force: f64,
@@ -324,6 +325,7 @@ impl Patch {
     ///
     /// # Errors
     /// As [`Patch::new`].
+    #[inline]
     pub fn from_coefficients(
         [f11, f22, f23, f33]: [f64; 4],
         normal_force: f64,

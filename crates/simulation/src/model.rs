@@ -1274,10 +1274,9 @@ fn check_element(
 fn apply(total: &mut [f64; DOF], f: [f64; 3], m: [f64; 3], wheelset: bool) {
     for axis in 0..3 {
         total[axis] += f[axis];
-        total[3 + axis] += m[axis];
-    }
-    if wheelset {
-        total[4] -= m[1];
+        if !(wheelset && axis == 1) {
+            total[3 + axis] += m[axis];
+        }
     }
 }
 

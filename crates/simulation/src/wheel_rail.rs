@@ -63,7 +63,8 @@ pub const MIN_JUMP: f64 = 2.0e-3;
 /// The gap of a zone that does not overlap its rail at all [m] (open by far).
 pub const OPEN: f64 = 1.0;
 
-/// Newton iterations allowed for the series contact–support spring ([`TrackSupport`]).
+/// Halley iterations allowed for the series contact–support spring ([`TrackSupport`]; three
+/// suffice from D = 10⁻³ to 10⁴).
 pub const SERIES_ITERATIONS: usize = 12;
 
 /// Patches per wheel: tread, flange root and flange flank (zones split where the single contact
@@ -455,7 +456,16 @@ impl WheelRailTable {
             // A patch that exists in one row only keeps that row's values across the interval,
             // its gap rising by OPENING towards the other row: it separates continuously
             // (a step to "open" would be a jump of the force that RK4 steps across).
-            if (a.gap >= OPEN_FROM) != (b.gap >= OPEN_FROM) {
+            let open = (a.gap >= OPEN_FROM, b.gap >= OPEN_FROM);
+            if open == (true, true) {
+                // Open in both rows: only the gap matters (it keeps the patch unloaded).
+                out[p] = PatchRow {
+                    gap: lerp(a.gap, b.gap),
+                    ..*a
+                };
+                continue;
+            }
+            if open.0 != open.1 {
                 let (live, weight) = if a.gap < OPEN_FROM {
                     (a, t)
                 } else {
@@ -491,7 +501,7 @@ impl WheelRailTable {
 ///
 /// Along a patch's normal (contact angle δ) the support acts as k_n = 1/(cos²δ/k_v + sin²δ/k_y),
 /// c_n likewise; the normal force N solves K·x^{3/2} = k_n·(Δ − x) for the Hertz approach x of
-/// the total approach Δ (Newton from the right, where it converges monotonically), plus the
+/// the total approach Δ (Halley's method from a rough cube root), plus the
 /// damping c_n·Δ̇, never below 0. The damper on Δ̇ is the limit of a rail damper in series with
 /// a contact much stiffer than the support (dN/dx ≈ 2·10⁹ N/m against k_n ≈ 10⁸ N/m); the rail
 /// has no mass and no state, and the creep forces do not move it.
@@ -522,19 +532,30 @@ impl PatchRow {
             (0.0, 0.0)
         } else if let Some(t) = support {
             let (c2, s2) = (cos * cos, sin * sin);
-            let k = 1.0 / (c2 / t.vertical.0 + s2 / t.lateral.0);
-            let c = 1.0 / (c2 / t.vertical.1 + s2 / t.lateral.1);
+            // k = 1/(cos²δ/k_v + sin²δ/k_y) = k_v·k_y/(cos²δ·k_y + sin²δ·k_v), c likewise.
+            let ((kv, cv), (ky, cy)) = (t.vertical, t.lateral);
+            // (A damper of zero in the series leaves none: 0, where the product form is 0/0.)
+            let c = if cv * cy > 0.0 {
+                cv * cy / (c2 * cy + s2 * cv)
+            } else {
+                0.0
+            };
             // K·x^{3/2} + k·x = k·Δ in the units x = (k/K)²·Y², Δ = (k/K)²·D: Y³ + Y² = D,
-            // by Newton from a rough cube root of D (a bit-level estimate, within 4 %; after
-            // the first step the iterates approach the root monotonically from above).
-            let ratio = k / self.stiffness;
+            // by Halley's method from a rough cube root of D (a bit-level estimate, within
+            // 4 %): cubic convergence, so a step below 1e-6·Y leaves an error near 1e-18·Y
+            // (three steps from D = 1 to 10⁴, to the last bit).
+            let compliance = c2 * ky + s2 * kv;
+            let ratio = kv * ky / (compliance * self.stiffness);
+            let inverse = compliance * self.stiffness / (kv * ky);
+            let d = approach * (inverse * inverse);
             let unit = ratio * ratio;
-            let d = approach / unit;
             let mut y = rough_cbrt(d);
             for _ in 0..SERIES_ITERATIONS {
-                let step = (y * y * (y + 1.0) - d) / (y * (3.0 * y + 2.0));
+                let f = y * y * (y + 1.0) - d;
+                let slope = y * (3.0 * y + 2.0);
+                let step = 2.0 * f * slope / (2.0 * slope * slope - f * (6.0 * y + 2.0));
                 y -= step;
-                if step.abs() <= 1e-13 * y {
+                if step.abs() <= 1e-6 * y {
                     break;
                 }
             }
@@ -578,7 +599,7 @@ impl PatchRow {
 }
 
 /// A cube root of d > 0 within about 4 % (Kahan's bit-level estimate: a third of the exponent
-/// and mantissa bits), as the start of a Newton iteration.
+/// and mantissa bits), as the start of an iteration.
 #[inline]
 fn rough_cbrt(d: f64) -> f64 {
     const MAGIC: u64 = 0x2A9F_7893_782D_A1CE;

@@ -5,16 +5,20 @@
 //! element's axes alike within a batch) that join the same two bodies, and each batch is
 //! evaluated side by side in four lanes: 256-bit vectors where the machine has AVX2
 //! ([`pulp::x86::V3`]), four scalars otherwise ([`Portable`]). Each lane performs the IEEE-754
-//! operations of the element formulas of [`super`] (the deflection of
-//! `Model::kinematics`, the kinds' laws, the force and its moment about both centres
-//! of gravity) in the same order, never a fused multiply–add, so both give the same bits.
+//! operations of the element formulas (the deflection of `Model::kinematics`, the kinds' laws,
+//! the force and its moment about both centres of gravity) in the same order, never a fused
+//! multiply–add, so both give the same bits (a proptest compares them).
 //!
-//! The lanes of a batch share their bodies, whose state is broadcast rather than gathered, and
-//! their forces and moments are added to the two bodies lane by lane. The order of evaluation
-//! (and so of the sums) is: rotational springs and anchors in element order, then the batches,
-//! the groups of one kind and body pair in order of their first element, the friction elements'
-//! after all the others' (their loads read the others' signals). Unused lanes of a group's last
-//! batch repeat its first element and are dropped.
+//! The lanes of a batch share their bodies, whose state is broadcast rather than gathered. The
+//! lanes' forces and moments are summed, (l₀ + l₁) + (l₂ + l₃), the idle lanes (an open stop,
+//! an unloaded friction element) and unused ones as zeros, and the sums added to the two bodies
+//! (a wheelset's spin slot takes no moment: its axleboxes do not spin). The order of evaluation
+//! is: rotational springs and anchors in element order, then the batches, the groups of one kind
+//! and body pair in order of their first element, the friction elements' after all the others'
+//! (their loads read the others' signals). Unused lanes of a group's last batch repeat its
+//! first element. Frames do not pitch against each other, so the relative rotation is
+//! ρ = (ρ_x, 0, ρ_z) and its cross products skip the zero; where ρ = 0 (the two frames on
+//! tangent or constant curve without a cant ramp between them) its terms are skipped.
 
 use super::{DOF, Fast, Model, Workspace};
 
@@ -50,6 +54,8 @@ trait Quad: Copy {
     fn any(self, m: Self::M) -> bool;
     /// `a` where `m` holds, else `b`.
     fn select(self, m: Self::M, a: Self::V, b: Self::V) -> Self::V;
+    /// Each vector's lanes summed, (x₀ + x₁) + (x₂ + x₃).
+    fn sum4(self, v: [Self::V; 4]) -> Lanes;
 }
 
 /// Four scalars: the [`Quad`] of machines without AVX2.
@@ -128,6 +134,10 @@ impl Quad for Portable {
     fn select(self, m: [bool; LANES], a: Lanes, b: Lanes) -> Lanes {
         std::array::from_fn(|k| if m[k] { a[k] } else { b[k] })
     }
+    #[inline(always)]
+    fn sum4(self, v: [Lanes; 4]) -> Lanes {
+        v.map(|x| (x[0] + x[1]) + (x[2] + x[3]))
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -201,6 +211,16 @@ impl Quad for pulp::x86::V3 {
     #[inline(always)]
     fn select(self, m: pulp::m64x4, a: pulp::f64x4, b: pulp::f64x4) -> pulp::f64x4 {
         self.select_f64x4(m, a, b)
+    }
+    #[inline(always)]
+    fn sum4(self, v: [pulp::f64x4; 4]) -> Lanes {
+        // hadd: (x₀ + x₁) of two vectors per 128-bit half; then the halves' pairs added.
+        let v = v.map(pulp::bytemuck::cast::<pulp::f64x4, std::arch::x86_64::__m256d>);
+        let low = self.avx._mm256_hadd_pd(v[0], v[1]);
+        let high = self.avx._mm256_hadd_pd(v[2], v[3]);
+        let crossed = self.avx._mm256_permute2f128_pd::<0x21>(low, high);
+        let kept = self.avx._mm256_blend_pd::<0b1100>(low, high);
+        pulp::bytemuck::cast(self.avx._mm256_add_pd(kept, crossed))
     }
 }
 
@@ -539,6 +559,43 @@ fn body<Q: Quad>(q: Q, x: &[f64; DOF]) -> (V3<Q>, V3<Q>) {
     )
 }
 
+/// Frame j's rotation relative to frame i as a small rotation ρ = (ρ_x, 0, ρ_z) (the cant
+/// and heading differences; frames do not pitch against each other): (ρ_x, ρ_z) in every lane,
+/// or `None` where ρ = 0 (on tangent and constant-curvature track without a cant ramp between
+/// the two frames), where the terms in ρ vanish and are skipped.
+type Turn<Q> = Option<(<Q as Quad>::V, <Q as Quad>::V)>;
+
+/// The [`Turn`] of a pair's relative rotation.
+#[inline(always)]
+fn turn<Q: Quad>(q: Q, rotation: [f64; 3]) -> Turn<Q> {
+    #[allow(clippy::float_cmp)] // exactly no rotation
+    if rotation[0] == 0.0 && rotation[2] == 0.0 {
+        None
+    } else {
+        Some((q.splat(rotation[0]), q.splat(rotation[2])))
+    }
+}
+
+/// a + ρ × x: the cross product's terms in ρ_y = 0 left out (their products are zeros, so
+/// the sums are the same but for the sign of a zero).
+#[inline(always)]
+fn plus_turned<Q: Quad>(q: Q, rotation: Turn<Q>, a: V3<Q>, x: V3<Q>) -> V3<Q> {
+    match rotation {
+        None => a,
+        Some(rotation) => add3(q, a, turned(q, rotation, x)),
+    }
+}
+
+/// ρ × x for ρ = (ρ_x, 0, ρ_z) ([`plus_turned`]).
+#[inline(always)]
+fn turned<Q: Quad>(q: Q, (rx, rz): (Q::V, Q::V), x: V3<Q>) -> V3<Q> {
+    [
+        q.sub(q.splat(0.0), q.mul(rz, x[1])),
+        q.sub(q.mul(rz, x[0]), q.mul(rx, x[2])),
+        q.mul(rx, x[1]),
+    ]
+}
+
 /// A vector in every lane.
 #[inline(always)]
 fn splat3<Q: Quad>(q: Q, x: [f64; 3]) -> V3<Q> {
@@ -555,19 +612,21 @@ fn deflection<Q: Quad>(
     state_i: &[f64; DOF],
     state_j: &[f64; DOF],
     (offset, rotation): ([f64; 3], [f64; 3]),
-) -> (V3<Q>, V3<Q>, V3<Q>, V3<Q>) {
+) -> (V3<Q>, V3<Q>, V3<Q>, Turn<Q>) {
     let (ui, thi) = body(q, state_i);
     let (uj, thj) = body(q, state_j);
-    let (offset, rotation) = (splat3(q, offset), splat3(q, rotation));
+    let offset = splat3(q, offset);
+    let rotation = turn(q, rotation);
     let (ai, aj, pj) = (load3(q, &b.ai), load3(q, &b.aj), load3(q, &b.pj));
     let turn_j = cross3(q, thj, aj);
     let turn_i = cross3(q, thi, ai);
     let moved_j = add3(q, uj, turn_j);
     let rj = add3(q, pj, moved_j);
-    let delta = add3(
+    let delta = plus_turned(
         q,
+        rotation,
         add3(q, offset, sub3(q, moved_j, add3(q, ui, turn_i))),
-        cross3(q, rotation, rj),
+        rj,
     );
     (delta, turn_i, turn_j, rotation)
 }
@@ -580,13 +639,13 @@ fn rate<Q: Quad>(
     b: &Batch,
     ai: V3<Q>,
     aj: V3<Q>,
-    rotation: V3<Q>,
+    rotation: Turn<Q>,
 ) -> V3<Q> {
     let (vi, wi) = body(q, &vel[b.bi]);
     let (vj, wj) = body(q, &vel[b.bj]);
     let vri = add3(q, vi, cross3(q, wi, ai));
     let vrj = add3(q, vj, cross3(q, wj, aj));
-    sub3(q, add3(q, vrj, cross3(q, rotation, vrj)), vri)
+    sub3(q, plus_turned(q, rotation, vrj, vrj), vri)
 }
 
 /// The stick force k_s·(u − z) of slider `m` of each lane.
@@ -603,9 +662,15 @@ fn trial<Q: Quad>(
     q.mul(stick, q.sub(u, z))
 }
 
+/// `v` where `on` holds, else 0.
 #[inline(always)]
-fn store3<Q: Quad>(q: Q, v: V3<Q>) -> [Lanes; 3] {
-    [q.store(v[0]), q.store(v[1]), q.store(v[2])]
+fn mask3<Q: Quad>(q: Q, on: Q::M, v: V3<Q>) -> V3<Q> {
+    let zero = q.splat(0.0);
+    [
+        q.select(on, v[0], zero),
+        q.select(on, v[1], zero),
+        q.select(on, v[2], zero),
+    ]
 }
 
 /// [`Model::all_batches`] on AVX2, for [`pulp::x86::V3::vectorize`]: a closure would be
@@ -930,12 +995,19 @@ impl Model {
         }
         // The force on body j (frame i) and the moments about both centres of gravity, the
         // arms carried by the bodies' rotations (`turn_i`, `turn_j`).
-        let fj = sub3(q, cross3(q, rotation, force), force);
+        let fj = match rotation {
+            Some(rotation) => sub3(q, turned(q, rotation, force), force),
+            // ρ × f − f with ρ = 0.
+            None => sub3(q, splat3(q, [0.0; 3]), force),
+        };
         let arm_i = add3(q, ai, turn_i);
         let arm_j = add3(q, aj, turn_j);
         let (mi, mj) = match couple {
             Some(couple) => {
-                let couple_j = sub3(q, couple, cross3(q, rotation, couple));
+                let couple_j = match rotation {
+                    Some(rotation) => sub3(q, couple, turned(q, rotation, couple)),
+                    None => couple,
+                };
                 (
                     add3(q, cross3(q, arm_i, force), couple),
                     add3(q, cross3(q, arm_j, fj), couple_j),
@@ -943,30 +1015,32 @@ impl Model {
             }
             None => (cross3(q, arm_i, force), cross3(q, arm_j, fj)),
         };
-        let (force, fj, mi, mj) = (
-            store3(q, force),
-            store3(q, fj),
-            store3(q, mi),
-            store3(q, mj),
-        );
-        let (mut total_i, mut total_j) = (ws.forces[b.bi], ws.forces[b.bj]);
-        for l in 0..b.count {
-            if idle(l) {
-                continue;
-            }
-            let lane = |v: &[Lanes; 3]| [v[0][l], v[1][l], v[2][l]];
-            if b.bi == b.bj {
-                super::apply(&mut total_i, lane(&force), lane(&mi), b.wheelset_i);
-                super::apply(&mut total_i, lane(&fj), lane(&mj), b.wheelset_j);
-            } else {
-                super::apply(&mut total_i, lane(&force), lane(&mi), b.wheelset_i);
-                super::apply(&mut total_j, lane(&fj), lane(&mj), b.wheelset_j);
-            }
+        // The lanes' sums, idle and unused lanes left out, added to the two bodies (a
+        // wheelset's spin slot takes no moment: its axleboxes do not spin).
+        let on: Lanes = std::array::from_fn(|l| if l < b.count && !idle(l) { 1.0 } else { 0.0 });
+        let on = q.lt(zero, q.load(on));
+        let (force, mi) = (mask3(q, on, force), mask3(q, on, mi));
+        let (fj, mj) = (mask3(q, on, fj), mask3(q, on, mj));
+        let first = q.sum4([force[0], force[1], force[2], mi[0]]);
+        let second = q.sum4([mi[1], mi[2], fj[0], fj[1]]);
+        let third = q.sum4([fj[2], mj[0], mj[1], mj[2]]);
+        let total = &mut ws.forces[b.bi];
+        for a in 0..4 {
+            total[a] += first[a];
         }
-        ws.forces[b.bi] = total_i;
-        if b.bi != b.bj {
-            ws.forces[b.bj] = total_j;
+        if !b.wheelset_i {
+            total[4] += second[0];
         }
+        total[5] += second[1];
+        let total = &mut ws.forces[b.bj];
+        total[0] += second[2];
+        total[1] += second[3];
+        total[2] += third[0];
+        total[3] += third[1];
+        if !b.wheelset_j {
+            total[4] += third[2];
+        }
+        total[5] += third[3];
     }
 }
 
