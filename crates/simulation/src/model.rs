@@ -215,20 +215,16 @@ pub struct Model {
     /// Braking torque per wheelset [N·m] (opposes the rolling; the reaction acts on the body
     /// the wheelset's elements join first).
     pub braking_torque: f64,
-    /// Per element, the offset of its slider states in the state vector (friction only).
-    slider_offset: Vec<usize>,
     /// Number of slider states.
     sliders: usize,
     /// Per wheelset, the body that takes the braking torque's reaction.
     brake_reaction: Vec<Option<usize>>,
     /// Static signals F_k,static of the elements (from the static equilibrium).
     pub static_signals: Vec<f64>,
-    /// Per element, its attachments relative to the bodies (constant).
-    prepared: Vec<Prepared>,
-    /// The distinct (body i, body j) pairs that elements join, and each element's pair.
+    /// The distinct (body i, body j) pairs that elements join.
     pairs: Vec<(usize, usize)>,
-    element_pair: Vec<usize>,
-    /// The elements in evaluation order, compiled to flat records (see [`Compiled`]).
+    /// The elements compiled to flat records (see [`Compiled`]), friction elements last; they
+    /// are evaluated in the order of [`lanes`].
     compiled: Vec<Compiled>,
     /// The compiled elements evaluated four at a time ([`lanes`]).
     batches: lanes::Batches,
@@ -459,18 +455,15 @@ impl Model {
             compiled,
             batches,
             singles,
-            prepared,
             bodies,
             elements,
             contact,
             wheelsets,
             braking_torque,
-            slider_offset,
             sliders,
             brake_reaction,
             static_signals: vec![0.0; n],
             pairs,
-            element_pair,
         })
     }
 
@@ -738,54 +731,9 @@ impl Model {
             }
         }
         // Sliders: still while the stick force is below μN, else following the deflection (as
-        // `element_forces` found them).
+        // the friction lanes found them).
         dslider.copy_from_slice(&ws.slider_rates);
         Ok(())
-    }
-
-    /// Every body's displacements and rates as the force elements see them.
-    fn seen(&self, pos: &[f64], vel: &[f64]) -> (Vec<[f64; DOF]>, Vec<[f64; DOF]>) {
-        let of = |values: &[f64]| {
-            (0..self.bodies.len())
-                .map(|b| body_state(values, b, self.bodies[b].wheelset))
-                .collect()
-        };
-        (of(pos), of(vel))
-    }
-
-    /// Element k's deflection δ = r_j − r_i − (P_j − P_i) and its rate in body i's frame, from
-    /// the bodies' displacements (u, θ), the attachments' offsets a from the centres of gravity
-    /// and frame j's place relative to frame i (offset o, small rotation ρ):
-    /// ```text
-    /// δ = o + (u_j − u_i) + θ_j × a_j − θ_i × a_i + ρ × r_j,   r_j = p_j + u_j + θ_j × a_j
-    /// ```
-    /// (p_j the attachment's nominal place in frame j), written without the large nominal
-    /// coordinates so that nothing cancels.
-    #[inline]
-    fn kinematics(
-        &self,
-        k: usize,
-        pos: &[[f64; DOF]],
-        vel: &[[f64; DOF]],
-        ws: &Workspace,
-    ) -> ([f64; 3], [f64; 3]) {
-        let e = &self.elements[k];
-        let g = &self.prepared[k];
-        let (bi, bj) = (e.body_i, e.body_j);
-        let (qi, qj, vi, vj) = (&pos[bi], &pos[bj], &vel[bi], &vel[bj]);
-        let (offset, rotation) = ws.relative[self.element_pair[k]];
-        let turn_j = cross([qj[3], qj[4], qj[5]], g.aj);
-        let turn_i = cross([qi[3], qi[4], qi[5]], g.ai);
-        let moved_j = add([qj[0], qj[1], qj[2]], turn_j);
-        let rj = add(g.pj, moved_j);
-        let delta = add(
-            add(offset, sub(moved_j, add([qi[0], qi[1], qi[2]], turn_i))),
-            cross(rotation, rj),
-        );
-        let vri = add([vi[0], vi[1], vi[2]], cross([vi[3], vi[4], vi[5]], g.ai));
-        let vrj = add([vj[0], vj[1], vj[2]], cross([vj[3], vj[4], vj[5]], g.aj));
-        let rate = sub(add(vrj, cross(rotation, vrj)), vri);
-        (delta, rate)
     }
 
     /// Sets every slider to its element's current deflection (friction unloaded), as after the
@@ -793,16 +741,7 @@ impl Model {
     pub fn unload_sliders(&self, state: &mut [f64], ws: &Workspace) {
         let nb = self.bodies.len();
         let (head, slider) = state.split_at_mut(2 * DOF * nb);
-        let (pos, vel) = head.split_at(DOF * nb);
-        let (seen_pos, seen_vel) = self.seen(pos, vel);
-        for (k, e) in self.elements.iter().enumerate() {
-            if let ElementKind::Friction { axes, .. } = &e.kind {
-                let (delta, _) = self.kinematics(k, &seen_pos, &seen_vel, ws);
-                for (m, ax) in axes.iter().enumerate() {
-                    slider[self.slider_offset[k] + m] = delta[ax.index()];
-                }
-            }
-        }
+        self.unload_batches(&head[..DOF * nb], slider, ws);
     }
 
     /// The return mapping after a step: every slider moved so that its stick force is at most
@@ -824,8 +763,8 @@ impl Model {
 
 /// An element compiled for the right-hand side: its bodies, pair and geometry inline, and the
 /// parameters of the kinds that a wagon has by the dozen (shear springs, stops, friction) in
-/// flat form, so that one evaluation walks one array with no look-ups. The arithmetic is that of
-/// [`Model::element_forces`] operation for operation (the same bits); the other kinds go through it.
+/// flat form: what [`lanes`] groups into batches, and what the kinds evaluated one by one
+/// (rotational springs, anchors) read.
 #[derive(Debug, Clone, Copy)]
 struct Compiled {
     /// Element index.

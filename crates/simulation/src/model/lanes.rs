@@ -5,7 +5,7 @@
 //! element's axes alike within a batch) that join the same two bodies, and each batch is
 //! evaluated side by side in four lanes: 256-bit vectors where the machine has AVX2
 //! ([`pulp::x86::V3`]), four scalars otherwise ([`Portable`]). Each lane performs the IEEE-754
-//! operations of the element formulas (the deflection of `Model::kinematics`, the kinds' laws,
+//! operations of the element formulas (the deflection of [`deflection`], the kinds' laws,
 //! the force and its moment about both centres of gravity) in the same order, never a fused
 //! multiply–add, so both give the same bits (a proptest compares them).
 //!
@@ -602,9 +602,15 @@ fn splat3<Q: Quad>(q: Q, x: [f64; 3]) -> V3<Q> {
     [q.splat(x[0]), q.splat(x[1]), q.splat(x[2])]
 }
 
-/// Each lane's deflection δ ([`Model::kinematics`]) from the bodies' seen
-/// displacements and the pair's relative frame, with the turns θ × a of both attachments and
-/// the relative rotation (which the forces' application reuses).
+/// Each lane's deflection δ = r_j − r_i − (P_j − P_i) in body i's frame, from the bodies' seen
+/// displacements (u, θ), the attachments' offsets a from the centres of gravity and frame j's
+/// place relative to frame i (offset o, small rotation ρ):
+/// ```text
+/// δ = o + (u_j − u_i) + θ_j × a_j − θ_i × a_i + ρ × r_j,   r_j = p_j + u_j + θ_j × a_j
+/// ```
+/// (p_j the attachment's nominal place in frame j), written without the large nominal
+/// coordinates so that nothing cancels; with the turns θ × a of both attachments and the
+/// relative rotation, which the forces' application reuses.
 #[inline(always)]
 fn deflection<Q: Quad>(
     q: Q,
@@ -631,7 +637,7 @@ fn deflection<Q: Quad>(
     (delta, turn_i, turn_j, rotation)
 }
 
-/// The deflection's rate (`Model::kinematics`), without the frames' own rates.
+/// The deflection's rate, without the frames' own rates.
 #[inline(always)]
 fn rate<Q: Quad>(
     q: Q,
@@ -738,6 +744,29 @@ impl Model {
         // f64::max(x, 0): x where x > 0, else 0 (NaN included).
         let n = q.add(q.load(*normal), sum);
         q.mul(q.load(*friction), q.select(q.lt(zero, n), n, zero))
+    }
+
+    /// Every friction element's sliders set to its deflection at the bodies' displacements
+    /// `pos` ([`Model::unload_sliders`]; once, after the statics: four scalars).
+    pub(super) fn unload_batches(&self, pos: &[f64], slider: &mut [f64], ws: &Workspace) {
+        let q = Portable;
+        for b in &self.batches.friction {
+            let Kind::Friction {
+                axes, n, offset, ..
+            } = &b.kind
+            else {
+                continue;
+            };
+            let state_i = super::body_state(pos, b.bi, b.wheelset_i);
+            let state_j = super::body_state(pos, b.bj, b.wheelset_j);
+            let (delta, _, _, _) = deflection(q, b, &state_i, &state_j, ws.relative[b.pair]);
+            for m in 0..*n {
+                let u = q.store(delta[axes[m]]);
+                for l in 0..b.count {
+                    slider[offset[l] + m] = u[l];
+                }
+            }
+        }
     }
 
     /// The return mapping of every friction element ([`Model::project_sliders`]) at the bodies'
