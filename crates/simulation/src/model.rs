@@ -39,6 +39,7 @@ use crate::wheel_rail::{PATCHES, TrackSupport, WheelRailTable};
 use raildyn_track::Irregularities;
 
 mod lanes;
+mod wheels;
 
 /// Standard gravity g [m/s²] (the track crate's and EN 14363's value).
 pub const GRAVITY: f64 = 9.81;
@@ -297,6 +298,54 @@ pub struct Workspace {
     seen_vel: Vec<[f64; DOF]>,
     /// Per wheelset, (left, right) wheel forces of the last evaluation.
     pub wheels: Vec<[WheelForces; 2]>,
+    /// The patches queued for the contact lanes and their results.
+    contact: wheels::ContactBuffers,
+    /// Per wheelset, the rails under it (irregularities faded in) at the last evaluation's s.
+    rails: Vec<Rails>,
+    /// Per body, the forces that depend on s alone (gravity, the frames' inertia) [N, N·m].
+    track_forces: Vec<[f64; DOF]>,
+    /// What `frames`, `relative`, `rails` and `track_forces` were computed for, when
+    /// [`Workspace::reuse_track`] allows their reuse; `None` otherwise.
+    track_key: Option<TrackKey>,
+    /// Whether an evaluation at the key's track and distance reuses them.
+    reuse_track: bool,
+}
+
+/// The track input and distance that a [`Workspace`]'s track terms were computed for: the
+/// addresses of the geometry and the irregularities, and the bits of s, the speed and the fade.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct TrackKey {
+    geometry: usize,
+    irregularities: usize,
+    s: u64,
+    speed: u64,
+    fade: Option<(u64, u64)>,
+}
+
+impl TrackKey {
+    fn new(track: &TrackInput<'_>, s: f64) -> Self {
+        Self {
+            geometry: std::ptr::from_ref(track.geometry) as usize,
+            irregularities: track
+                .irregularities
+                .map_or(0, |i| std::ptr::from_ref(i) as usize),
+            s: s.to_bits(),
+            speed: track.speed.to_bits(),
+            fade: track.fade_in.map(|(a, b)| (a.to_bits(), b.to_bits())),
+        }
+    }
+}
+
+impl Workspace {
+    /// Lets evaluations at the same track input and distance as the last one (RK4's second and
+    /// third stages; its fourth and the next step's first) reuse the terms that depend on s
+    /// alone: the frames, the rails and gravity. Only for a caller that keeps the track's
+    /// geometry and irregularities borrowed, unchanged, for as long as it uses this workspace
+    /// (the run loop): the key compares their addresses.
+    pub(crate) fn reuse_track(&mut self) {
+        self.reuse_track = true;
+        self.track_key = None;
+    }
 }
 
 impl Model {
@@ -498,6 +547,11 @@ impl Model {
             seen_vel: vec![[0.0; DOF]; self.bodies.len()],
             forces: vec![[0.0; DOF]; self.bodies.len()],
             wheels: vec![[WheelForces::default(); 2]; self.wheelsets.len()],
+            contact: wheels::ContactBuffers::new(self.wheelsets.len()),
+            rails: vec![Rails::default(); self.wheelsets.len()],
+            track_forces: vec![[0.0; DOF]; self.bodies.len()],
+            track_key: None,
+            reuse_track: false,
         }
     }
 
@@ -521,14 +575,51 @@ impl Model {
         statics: bool,
         ws: &mut Workspace,
     ) -> Result<()> {
+        self.element_forces(track, s, state, statics, ws)?;
+        let nb = self.bodies.len();
+        let (pos, rest) = state.split_at(DOF * nb);
+        self.contact_forces(track, s, pos, &rest[..DOF * nb], statics, ws)
+    }
+
+    /// [`Model::forces`] without the wheel–rail contact: the frames, gravity and the frames'
+    /// inertia, and the force elements.
+    fn element_forces(
+        &self,
+        track: &TrackInput<'_>,
+        s: f64,
+        state: &[f64],
+        statics: bool,
+        ws: &mut Workspace,
+    ) -> Result<()> {
         let nb = self.bodies.len();
         let (pos, rest) = state.split_at(DOF * nb);
         let (vel, slider) = rest.split_at(DOF * nb);
-        let v = track.speed;
         for (b, body) in self.bodies.iter().enumerate() {
             ws.seen_pos[b] = body_state(pos, b, body.wheelset);
             ws.seen_vel[b] = body_state(vel, b, body.wheelset);
         }
+        let key = TrackKey::new(track, s);
+        if ws.reuse_track && ws.track_key == Some(key) {
+            ws.forces.copy_from_slice(&ws.track_forces);
+        } else {
+            ws.track_key = None;
+            self.track_terms(track, s, ws)?;
+            if ws.reuse_track {
+                ws.track_key = Some(key);
+            }
+        }
+        for &slot in &self.singles {
+            self.single_forces(slot, ws);
+        }
+        self.batched_forces(slider, statics, ws);
+        Ok(())
+    }
+
+    /// The terms of an evaluation that depend on s alone: every body's frame (and gravity and
+    /// the frame's inertia into `ws.forces` and `ws.track_forces`), every pair's relative frame
+    /// and the rails under every wheelset.
+    fn track_terms(&self, track: &TrackInput<'_>, s: f64, ws: &mut Workspace) -> Result<()> {
+        let v = track.speed;
         for (b, body) in self.bodies.iter().enumerate() {
             let sb = s + body.position[0];
             let g = track.geometry.at(sb)?;
@@ -542,22 +633,20 @@ impl Model {
                 plan: g.plan,
             };
             let m = body.mass;
-            let f = &mut ws.forces[b];
-            *f = [0.0; DOF];
+            let mut f = [0.0; DOF];
             f[1] = m * (GRAVITY * sin - v * v * g.curvature * cos);
             f[2] = -m * (GRAVITY * cos + v * v * g.curvature * sin);
             f[5] = -body.inertia[2] * v * v * g.curvature_rate;
+            ws.forces[b] = f;
+            ws.track_forces[b] = f;
         }
         for (p, &(bi, bj)) in self.pairs.iter().enumerate() {
             let spacing = self.bodies[bj].position[0] - self.bodies[bi].position[0];
             ws.relative[p] = relative_frame(&ws.frames[bi], &ws.frames[bj], spacing);
         }
-        for &slot in &self.singles {
-            self.single_forces(slot, ws);
-        }
-        self.batched_forces(slider, statics, ws);
         for (w, &b) in self.wheelsets.iter().enumerate() {
-            self.wheelset_forces(w, b, track, s, pos, vel, statics, ws)?;
+            let sb = s + self.bodies[b].position[0];
+            ws.rails[w] = faded(rails_at(track.irregularities, sb), track.fade_in, sb);
         }
         Ok(())
     }
@@ -593,116 +682,6 @@ impl Model {
             | Fast::Friction { .. }
             | Fast::Spring { .. } => {}
         }
-    }
-
-    /// Adds the contact forces of wheelset `w` (body `b`) and records its wheel forces.
-    #[allow(clippy::too_many_arguments)]
-    fn wheelset_forces(
-        &self,
-        w: usize,
-        b: usize,
-        track: &TrackInput<'_>,
-        s: f64,
-        pos: &[f64],
-        vel: &[f64],
-        statics: bool,
-        ws: &mut Workspace,
-    ) -> Result<()> {
-        let body = &self.bodies[b];
-        let q = &pos[DOF * b..DOF * (b + 1)];
-        let dq = &vel[DOF * b..DOF * (b + 1)];
-        let sb = s + body.position[0];
-        let rails = faded(rails_at(track.irregularities, sb), track.fade_in, sb);
-        let v = track.speed;
-        let frame = ws.frames[b];
-        let r0 = self.contact.radius;
-        let mut total = [0.0; DOF];
-        let mut spin_torque = 0.0;
-        for (side, table) in [
-            (1.0_f64, &self.contact.left),
-            (-1.0_f64, &self.contact.right),
-        ] {
-            let (iz, iy) = if side > 0.0 { (1, 3) } else { (0, 2) };
-            let (z_rail, y_rail) = (rails.position[iz], rails.position[iy]);
-            let (dz_rail, dy_rail) = (v * rails.slope[iz], v * rails.slope[iy]);
-            let d = side * (q[1] + r0 * q[3] - y_rail);
-            let rows = table.rows_at(d).ok_or_else(|| SimulationError::Diverged {
-                time: f64::NAN,
-                distance: s,
-                body: format!(
-                    "{} {} wheel",
-                    body.name,
-                    if side > 0.0 { "left" } else { "right" }
-                ),
-                what: format!(
-                    "wheel {} mm outwards of its rail, beyond the contact table",
-                    d * 1e3
-                ),
-            })?;
-            let mut wheel = WheelForces::default();
-            for (p, row) in rows.iter().enumerate() {
-                let z = q[2] + side * q[3] * row.eta - z_rail;
-                let (sin, cos) = row.trig;
-                // The wheel's velocity relative to the rail at the patch, across (y) and up (z).
-                let lateral = dq[1] + dq[3] * row.radius - dy_rail - v * q[5];
-                let vertical = dq[2] + side * dq[3] * row.eta - dz_rail;
-                // Approach rate along the normal n = (0, −s·sin δ, cos δ): −v·n.
-                let approach_rate = side * sin * (dq[1] - dy_rail) - cos * vertical;
-                let at = row.loaded_on(z, approach_rate, self.contact.support.as_ref());
-                wheel.normal[p] = at.normal;
-                if at.normal <= 0.0 {
-                    continue;
-                }
-                let (tx, ty, mz) = if statics || v <= 0.0 {
-                    (0.0, 0.0, 0.0)
-                } else {
-                    let yaw_rate = dq[5] + v * frame.curvature;
-                    let xi_x = (1.0 - at.radius / r0)
-                        - at.radius * dq[4] / v
-                        - side * at.eta * yaw_rate / v
-                        + dq[0] / v;
-                    let xi_y = (lateral * cos + vertical * side * sin) / v;
-                    let spin = -side * sin / r0 + yaw_rate * cos / v;
-                    self.contact.creep.forces(&at, xi_x, xi_y, spin, v)
-                };
-                // Force on the wheel: T_x e_x + T_y t + N n, n = (0, −s·sin δ, cos δ),
-                // t = (0, cos δ, s·sin δ); at r_c = (0, s·η_c, −r).
-                let f = [
-                    tx,
-                    ty * cos - at.normal * side * sin,
-                    at.normal * cos + ty * side * sin,
-                ];
-                let rc = [0.0, side * at.eta, -at.radius];
-                let moment = add(cross(rc, f), scale([0.0, -side * sin, cos], mz));
-                for a in 0..3 {
-                    total[a] += f[a];
-                    total[3 + a] += moment[a];
-                }
-                spin_torque += moment[1];
-                wheel.y -= f[1];
-                wheel.q += f[2];
-            }
-            ws.wheels[w][usize::from(side < 0.0)] = wheel;
-        }
-        let fw = &mut ws.forces[b];
-        for a in 0..DOF {
-            fw[a] += total[a];
-        }
-        // The spin slot: creep torques and the braking torque; its reaction on the brake body.
-        fw[4] = fw[4] - total[4] + spin_torque;
-        if !statics && v > 0.0 {
-            fw[4] -= self.braking_torque;
-            if let Some(r) = self.brake_reaction[w] {
-                ws.forces[r][4] += self.braking_torque;
-            }
-            // Gyroscopic couples of the spinning wheelset.
-            let omega = v / r0;
-            let iy = body.inertia[1];
-            let fw = &mut ws.forces[b];
-            fw[3] += iy * omega * (dq[5] + v * frame.curvature);
-            fw[5] -= iy * omega * dq[3];
-        }
-        Ok(())
     }
 
     /// The state's time derivative at time `t` (s = s₀ + V·t) into `out`.
@@ -1219,6 +1198,7 @@ fn apply(total: &mut [f64; DOF], f: [f64; 3], m: [f64; 3], wheelset: bool) {
     }
 }
 
+#[cfg(test)]
 fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }

@@ -80,6 +80,8 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
     let s = reach + 5.0;
     let nb = model.bodies().len();
     let mut ws = model.workspace();
+    // The geometry is borrowed, unchanged, for as long as `ws` lives.
+    ws.reuse_track();
     let mut state = vec![0.0; model.state_len()];
     // Start: every body lowered by the Hertz approach under the mean wheel load.
     #[allow(clippy::cast_precision_loss)]
@@ -444,11 +446,25 @@ fn integrate_with<E>(
         vec![0.0; n],
     );
     let mut ws = model.workspace();
+    // `track`'s geometry and irregularities are borrowed, unchanged, for as long as `ws` lives:
+    // the second and third stages, and the fourth and the next step's first, share their track
+    // terms.
+    ws.reuse_track();
     let mut t = 0.0;
     let mut steps = 0;
     let mut samples = 0;
-    let mut previous: Option<(f64, Vec<[WheelForces; 2]>, Vec<f64>)> = None;
+    // The last step's time, wheel forces and displacements, this step's, and the sample
+    // between them: buffers reused from step to step.
+    let mut previous: Option<f64> = None;
     let npos = DOF * model.bodies().len();
+    let (mut before, mut now) = (ws.wheels.clone(), ws.wheels.clone());
+    let (mut before_pos, mut now_pos) = (vec![0.0; npos], vec![0.0; npos]);
+    let mut sample = Sample {
+        time: 0.0,
+        distance: from,
+        wheels: Vec::with_capacity(now.len()),
+        positions: Vec::with_capacity(npos),
+    };
     let sample_time = |k: usize| {
         #[allow(clippy::cast_precision_loss)]
         let tk = k as f64 / sample_rate;
@@ -472,42 +488,35 @@ fn integrate_with<E>(
             .rates(&stage(t), s, &y, &mut k1, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k1);
-        let now = ws.wheels.clone();
-        let now_pos = y[..npos].to_vec();
+        now.copy_from_slice(&ws.wheels);
+        now_pos.copy_from_slice(&y[..npos]);
         // Samples in (t_prev, t] (and t = 0).
-        match &previous {
+        match previous {
             None => {
-                sink(&Sample {
-                    time: 0.0,
-                    distance: from,
-                    wheels: now.clone(),
-                    positions: now_pos.clone(),
-                })
-                .map_err(RunError::Sink)?;
+                sample.wheels.clone_from(&now);
+                sample.positions.clone_from(&now_pos);
+                sink(&sample).map_err(RunError::Sink)?;
                 samples = 1;
             }
-            Some((tp, before, before_pos)) => {
+            Some(tp) => {
                 while sample_time(samples) <= t + 1e-12 && sample_time(samples) <= duration + 1e-12
                 {
                     let tk = sample_time(samples);
-                    let w = if t > *tp { (tk - tp) / (t - tp) } else { 1.0 };
-                    let wheels = before
-                        .iter()
-                        .zip(&now)
-                        .map(|(a, b)| std::array::from_fn(|side| lerp_wheel(&a[side], &b[side], w)))
-                        .collect();
-                    let positions = before_pos
-                        .iter()
-                        .zip(&now_pos)
-                        .map(|(a, b)| a + w * (b - a))
-                        .collect();
-                    sink(&Sample {
-                        time: tk,
-                        distance: at(tk),
-                        wheels,
-                        positions,
-                    })
-                    .map_err(RunError::Sink)?;
+                    let w = if t > tp { (tk - tp) / (t - tp) } else { 1.0 };
+                    sample.time = tk;
+                    sample.distance = at(tk);
+                    sample.wheels.clear();
+                    sample.wheels.extend(before.iter().zip(&now).map(|(a, b)| {
+                        std::array::from_fn(|side| lerp_wheel(&a[side], &b[side], w))
+                    }));
+                    sample.positions.clear();
+                    sample.positions.extend(
+                        before_pos
+                            .iter()
+                            .zip(&now_pos)
+                            .map(|(a, b)| a + w * (b - a)),
+                    );
+                    sink(&sample).map_err(RunError::Sink)?;
                     samples += 1;
                 }
             }
@@ -516,7 +525,9 @@ fn integrate_with<E>(
             break;
         }
         let h = step.min(duration - t);
-        previous = Some((t, now, now_pos));
+        previous = Some(t);
+        std::mem::swap(&mut before, &mut now);
+        std::mem::swap(&mut before_pos, &mut now_pos);
         for i in 0..n {
             tmp[i] = y[i] + 0.5 * h * k1[i];
         }

@@ -437,6 +437,14 @@ impl WheelRailTable {
     /// outside the table.
     #[inline]
     pub fn rows_at(&self, d: f64) -> Option<[PatchRow; PATCHES]> {
+        let at = self.locate(d)?;
+        Some(std::array::from_fn(|p| self.row(at, p)))
+    }
+
+    /// Where outward displacement `d` [m] falls: the row below it and the fraction [-] of the
+    /// way to the next; `None` outside the table.
+    #[inline]
+    pub fn locate(&self, d: f64) -> Option<(usize, f64)> {
         let x = (d - self.start) / self.step;
         if x.is_nan() || x < 0.0 {
             return None;
@@ -448,52 +456,77 @@ impl WheelRailTable {
         }
         #[allow(clippy::cast_precision_loss)]
         let t = x - i as f64;
-        let (r0, r1) = (&self.rows[i], &self.rows[i + 1]);
-        let lerp = |a: f64, b: f64| a + t * (b - a);
-        let mut out = [PatchRow::default(); PATCHES];
-        for p in 0..PATCHES {
-            let (a, b) = (&r0[p], &r1[p]);
-            // A patch that exists in one row only keeps that row's values across the interval,
-            // its gap rising by OPENING towards the other row: it separates continuously
-            // (a step to "open" would be a jump of the force that RK4 steps across).
-            let open = (a.gap >= OPEN_FROM, b.gap >= OPEN_FROM);
-            if open == (true, true) {
-                // Open in both rows: only the gap matters (it keeps the patch unloaded).
-                out[p] = PatchRow {
-                    gap: lerp(a.gap, b.gap),
-                    ..*a
-                };
-                continue;
-            }
-            if open.0 != open.1 {
-                let (live, weight) = if a.gap < OPEN_FROM {
-                    (a, t)
-                } else {
-                    (b, 1.0 - t)
-                };
-                out[p] = PatchRow {
-                    gap: live.gap + weight * OPENING,
-                    ..*live
-                };
-                continue;
-            }
-            out[p] = PatchRow {
-                gap: lerp(a.gap, b.gap),
-                angle: lerp(a.angle, b.angle),
-                trig: (lerp(a.trig.0, b.trig.0), lerp(a.trig.1, b.trig.1)),
-                radius: lerp(a.radius, b.radius),
-                eta: lerp(a.eta, b.eta),
-                stiffness: lerp(a.stiffness, b.stiffness),
-                size: lerp(a.size, b.size),
-                semi_axes: (
-                    lerp(a.semi_axes.0, b.semi_axes.0),
-                    lerp(a.semi_axes.1, b.semi_axes.1),
-                ),
-                coefficients: std::array::from_fn(|k| lerp(a.coefficients[k], b.coefficients[k])),
-            };
-        }
-        Some(out)
+        Some((i, t))
     }
+
+    /// Patch `p`'s gap [m], lateral offset η [m] and cos δ [-] at `at` from
+    /// [`WheelRailTable::locate`]: the fields of [`WheelRailTable::row`] that decide whether the
+    /// patch is loaded, computed alike.
+    #[inline]
+    pub fn head(&self, at: (usize, f64), p: usize) -> (f64, f64, f64) {
+        match self.blend(at, p) {
+            Blend::Kept(row, gap) => (gap, row.eta, row.trig.1),
+            Blend::Between(a, b, t) => {
+                let lerp = |a: f64, b: f64| a + t * (b - a);
+                (
+                    lerp(a.gap, b.gap),
+                    lerp(a.eta, b.eta),
+                    lerp(a.trig.1, b.trig.1),
+                )
+            }
+        }
+    }
+
+    /// Patch `p` at `at` from [`WheelRailTable::locate`], linearly interpolated between its
+    /// rows.
+    #[inline]
+    pub fn row(&self, at: (usize, f64), p: usize) -> PatchRow {
+        match self.blend(at, p) {
+            Blend::Kept(row, gap) => PatchRow { gap, ..*row },
+            Blend::Between(a, b, t) => {
+                let lerp = |a: f64, b: f64| a + t * (b - a);
+                PatchRow {
+                    gap: lerp(a.gap, b.gap),
+                    angle: lerp(a.angle, b.angle),
+                    trig: (lerp(a.trig.0, b.trig.0), lerp(a.trig.1, b.trig.1)),
+                    radius: lerp(a.radius, b.radius),
+                    eta: lerp(a.eta, b.eta),
+                    stiffness: lerp(a.stiffness, b.stiffness),
+                    size: lerp(a.size, b.size),
+                    semi_axes: (
+                        lerp(a.semi_axes.0, b.semi_axes.0),
+                        lerp(a.semi_axes.1, b.semi_axes.1),
+                    ),
+                    coefficients: std::array::from_fn(|k| {
+                        lerp(a.coefficients[k], b.coefficients[k])
+                    }),
+                }
+            }
+        }
+    }
+
+    /// How patch `p` is taken between rows i and i + 1 at fraction t.
+    #[inline]
+    fn blend(&self, (i, t): (usize, f64), p: usize) -> Blend<'_> {
+        let (a, b) = (&self.rows[i][p], &self.rows[i + 1][p]);
+        // A patch that exists in one row only keeps that row's values across the interval,
+        // its gap rising by OPENING towards the other row: it separates continuously
+        // (a step to "open" would be a jump of the force that RK4 steps across).
+        match (a.gap >= OPEN_FROM, b.gap >= OPEN_FROM) {
+            // Open in both rows: only the gap matters (it keeps the patch unloaded).
+            (true, true) => Blend::Kept(a, a.gap + t * (b.gap - a.gap)),
+            (false, true) => Blend::Kept(a, a.gap + t * OPENING),
+            (true, false) => Blend::Kept(b, b.gap + (1.0 - t) * OPENING),
+            (false, false) => Blend::Between(a, b, t),
+        }
+    }
+}
+
+/// A patch between two rows of a [`WheelRailTable`]: one row's values with their own gap, or
+/// both rows' values and the fraction between them.
+enum Blend<'a> {
+    Kept(&'a PatchRow, f64),
+    Between(&'a PatchRow, &'a PatchRow, f64),
 }
 
 /// The rails' support under one wheel: a massless spring and damper to the ground, vertical and
@@ -601,7 +634,7 @@ impl PatchRow {
 /// A cube root of d > 0 within about 4 % (Kahan's bit-level estimate: a third of the exponent
 /// and mantissa bits), as the start of an iteration.
 #[inline]
-fn rough_cbrt(d: f64) -> f64 {
+pub(crate) fn rough_cbrt(d: f64) -> f64 {
     const MAGIC: u64 = 0x2A9F_7893_782D_A1CE;
     f64::from_bits(d.to_bits() / 3 + MAGIC)
 }
@@ -739,5 +772,41 @@ mod tests {
         let double = row.loaded(-reference * 2f64.powf(2.0 / 3.0));
         assert!((double.normal / (2.0 * REFERENCE_LOAD) - 1.0).abs() < 1e-12);
         assert!(row.loaded(1e-6).normal <= 0.0);
+    }
+
+    /// `head` gives the bits of `row`'s gap, η and cos δ, and `rows_at` is `row` patch by
+    /// patch, at every 37th µm across the table (rows where a patch opens or closes included),
+    /// at its ends, and `locate` refuses what lies outside.
+    #[test]
+    fn head_and_row_agree() {
+        let t = table();
+        let (from, to) = t.range();
+        let mut d = from;
+        let mut opened = 0;
+        while d < to {
+            let at = t.locate(d).unwrap();
+            let rows = t.rows_at(d).unwrap();
+            for (p, full) in rows.iter().enumerate() {
+                let row = t.row(at, p);
+                let (gap, eta, cos) = t.head(at, p);
+                assert_eq!(
+                    [gap, eta, cos].map(f64::to_bits),
+                    [row.gap, row.eta, row.trig.1].map(f64::to_bits),
+                    "d = {d}, patch {p}"
+                );
+                assert_eq!(row.gap.to_bits(), full.gap.to_bits());
+                assert_eq!(
+                    row.coefficients.map(f64::to_bits),
+                    full.coefficients.map(f64::to_bits)
+                );
+                if row.gap >= OPEN_FROM {
+                    opened += 1;
+                }
+            }
+            d += 37e-6;
+        }
+        assert!(opened > 0, "some patch is open somewhere");
+        assert!(t.locate(to + 1e-6).is_none() && t.locate(from - 1e-6).is_none());
+        assert!(t.locate(f64::NAN).is_none());
     }
 }

@@ -26,11 +26,11 @@ use super::{DOF, Fast, Model, Workspace};
 pub(super) const LANES: usize = 4;
 
 /// One value per lane.
-type Lanes = [f64; LANES];
+pub(super) type Lanes = [f64; LANES];
 
 /// Four lanes and the arithmetic of the elements: 256-bit vectors where the machine has AVX2,
 /// four scalars otherwise; both give the same bits (module docs).
-trait Quad: Copy {
+pub(super) trait Quad: Copy {
     /// Four f64.
     type V: Copy;
     /// Four lane conditions.
@@ -43,6 +43,8 @@ trait Quad: Copy {
     fn mul(self, a: Self::V, b: Self::V) -> Self::V;
     fn div(self, a: Self::V, b: Self::V) -> Self::V;
     fn abs(self, a: Self::V) -> Self::V;
+    /// −a (the sign bit flipped, as the scalar negation).
+    fn neg(self, a: Self::V) -> Self::V;
     fn sqrt(self, a: Self::V) -> Self::V;
     fn lt(self, a: Self::V, b: Self::V) -> Self::M;
     fn le(self, a: Self::V, b: Self::V) -> Self::M;
@@ -60,7 +62,7 @@ trait Quad: Copy {
 
 /// Four scalars: the [`Quad`] of machines without AVX2.
 #[derive(Debug, Clone, Copy)]
-struct Portable;
+pub(super) struct Portable;
 
 impl Quad for Portable {
     type V = Lanes;
@@ -96,6 +98,10 @@ impl Quad for Portable {
     #[inline(always)]
     fn abs(self, a: Lanes) -> Lanes {
         a.map(f64::abs)
+    }
+    #[inline(always)]
+    fn neg(self, a: Lanes) -> Lanes {
+        a.map(|x| -x)
     }
     #[inline(always)]
     fn sqrt(self, a: Lanes) -> Lanes {
@@ -175,6 +181,11 @@ impl Quad for pulp::x86::V3 {
     #[inline(always)]
     fn abs(self, a: pulp::f64x4) -> pulp::f64x4 {
         self.abs_f64x4(a)
+    }
+    #[inline(always)]
+    fn neg(self, a: pulp::f64x4) -> pulp::f64x4 {
+        let sign = pulp::bytemuck::cast(self.splat_f64x4(-0.0));
+        pulp::bytemuck::cast(self.avx._mm256_xor_pd(pulp::bytemuck::cast(a), sign))
     }
     #[inline(always)]
     fn sqrt(self, a: pulp::f64x4) -> pulp::f64x4 {
@@ -273,6 +284,8 @@ fn load3<Q: Quad>(q: Q, a: &[Lanes; 3]) -> V3<Q> {
 pub(super) struct Batch {
     /// Lanes in use (1 to [`LANES`]); the others repeat lane 0.
     count: usize,
+    /// 1 in the lanes in use, 0 in the others.
+    used: Lanes,
     /// Each lane's element index (its signal).
     k: [usize; LANES],
     /// The bodies every lane joins, their pair, and whether each is a wheelset.
@@ -285,6 +298,9 @@ pub(super) struct Batch {
     ai: [Lanes; 3],
     aj: [Lanes; 3],
     pj: [Lanes; 3],
+    /// The one axis of body i's frame that the lanes' forces act on (a stop's, a one-axis
+    /// friction element's), or 3 (any).
+    single: usize,
     kind: Kind,
 }
 
@@ -495,8 +511,14 @@ impl Batch {
             }
         };
         let first = lane(0);
+        let single = match kind {
+            Kind::Stop { axis, .. } => axis,
+            Kind::Friction { n: 1, axes, .. } => axes[0],
+            Kind::Shear { .. } | Kind::Friction { .. } | Kind::Spring { .. } => 3,
+        };
         Self {
             count: slots.len(),
+            used: std::array::from_fn(|l| if l < slots.len() { 1.0 } else { 0.0 }),
             k: index(&|c| c.k),
             bi: first.bi,
             bj: first.bj,
@@ -506,6 +528,7 @@ impl Batch {
             ai: by3(&|c| c.ai),
             aj: by3(&|c| c.aj),
             pj: by3(&|c| c.pj),
+            single,
             kind,
         }
     }
@@ -594,6 +617,36 @@ fn turned<Q: Quad>(q: Q, (rx, rz): (Q::V, Q::V), x: V3<Q>) -> V3<Q> {
         q.sub(q.mul(rz, x[0]), q.mul(rx, x[2])),
         q.mul(rx, x[1]),
     ]
+}
+
+/// The vector x·e_A (zeros on the other axes).
+#[inline(always)]
+fn along<Q: Quad, const A: usize>(q: Q, x: Q::V) -> V3<Q> {
+    let mut v = [q.splat(0.0); 3];
+    v[A] = x;
+    v
+}
+
+/// ρ × (x·e_A) ([`turned`] without its products with zero).
+#[inline(always)]
+fn turned_along<Q: Quad, const A: usize>(q: Q, (rx, rz): (Q::V, Q::V), x: Q::V) -> V3<Q> {
+    let zero = q.splat(0.0);
+    match A {
+        0 => [zero, q.mul(rz, x), zero],
+        1 => [q.sub(zero, q.mul(rz, x)), zero, q.mul(rx, x)],
+        _ => [zero, q.sub(zero, q.mul(rx, x)), zero],
+    }
+}
+
+/// a × (x·e_A) ([`cross3`] without its products with zero).
+#[inline(always)]
+fn cross_along<Q: Quad, const A: usize>(q: Q, a: V3<Q>, x: Q::V) -> V3<Q> {
+    let zero = q.splat(0.0);
+    match A {
+        0 => [zero, q.mul(a[2], x), q.sub(zero, q.mul(a[1], x))],
+        1 => [q.sub(zero, q.mul(a[2], x)), zero, q.mul(a[0], x)],
+        _ => [q.mul(a[1], x), q.sub(zero, q.mul(a[0], x)), zero],
+    }
 }
 
 /// A vector in every lane.
@@ -849,7 +902,7 @@ impl Model {
     #[inline(always)]
     fn all_batches<Q: Quad>(&self, q: Q, slider: &[f64], statics: bool, ws: &mut Workspace) {
         for b in &self.batches.before {
-            self.batch(q, b, slider, ws);
+            self.any_batch(q, b, slider, ws);
         }
         if statics {
             for b in &self.batches.friction {
@@ -859,15 +912,31 @@ impl Model {
             }
         } else {
             for b in &self.batches.friction {
-                self.batch(q, b, slider, ws);
+                self.any_batch(q, b, slider, ws);
             }
         }
     }
 
-    /// One batch: the deflection, the kind's law, the forces and moments on both bodies.
+    /// One batch, by [`Batch::single`]: forces along one known axis make most of the
+    /// deflection's and the moments' terms vanish ([`Model::batch`]).
+    #[inline(always)]
+    fn any_batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
+        match b.single {
+            0 => self.batch::<Q, 0>(q, b, slider, ws),
+            1 => self.batch::<Q, 1>(q, b, slider, ws),
+            2 => self.batch::<Q, 2>(q, b, slider, ws),
+            _ => self.batch::<Q, 3>(q, b, slider, ws),
+        }
+    }
+
+    /// One batch: the deflection, the kind's law, the forces and moments on both bodies. With
+    /// `A` < 3 the force acts along axis `A` of body i's frame alone (a stop, a one-axis friction
+    /// element): the deflection's other components are not computed, and the cross products
+    /// with the force keep only their terms in its component (the others are products with
+    /// zero, which add nothing but the sign of a zero).
     #[inline(always)]
     #[allow(clippy::too_many_lines)]
-    fn batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
+    fn batch<Q: Quad, const A: usize>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
         // (No closure calls the vector operations: a closure is compiled without the target
         // features of the function it is written in, and could not inline them.)
         let zero = q.splat(0.0);
@@ -922,14 +991,15 @@ impl Model {
                 solid_stiffness,
                 solid_travel,
             } => {
-                let d = delta[*axis];
+                let axis = if A < 3 { A } else { *axis };
+                let d = delta[axis];
                 let (k, f0, w) = (q.load(*stiffness), q.load(*preload), q.load(*smoothing));
                 let (k2, t2) = (q.load(*solid_stiffness), q.load(*solid_travel));
                 let positive = stop_force(q, q.sub(d, q.load(*high)), k, f0, w, k2, t2);
                 let negative = stop_force(q, q.sub(q.load(*low), d), k, f0, w, k2, t2);
                 let mut f = [zero; 3];
-                f[*axis] = q.sub(positive, negative);
-                (f, q.add(positive, negative), None, Some(f[*axis]))
+                f[axis] = q.sub(positive, negative);
+                (f, q.add(positive, negative), None, Some(f[axis]))
             }
             Kind::Friction {
                 axes,
@@ -946,7 +1016,7 @@ impl Model {
                 let mut f = [zero; 3];
                 if *n == 1 {
                     // `StickSlip::force` and `slider_rate` on one axis: |t| for √(t² + 0²).
-                    let a = axes[0];
+                    let a = if A < 3 { A } else { axes[0] };
                     let t = trial(q, stick, delta[a], slider, offset, 0);
                     let size = q.abs(t);
                     let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
@@ -1013,41 +1083,60 @@ impl Model {
                 }
             }
         }
-        // An open stop or an unloaded friction element adds nothing; a batch of them, nothing
-        // to compute.
-        // (A store is a cast: it needs no target feature in a closure.)
-        let test = test.map(|t| q.store(t));
-        #[allow(clippy::float_cmp)]
-        let idle = |l: usize| test.is_some_and(|t| t[l] == 0.0);
-        if (0..b.count).all(idle) {
+        // An open stop or an unloaded friction element (its value exactly 0) adds nothing; a
+        // batch of them, nothing to compute. The lanes that add: used and not idle.
+        let used = q.lt(zero, q.load(b.used));
+        let on = match test {
+            Some(t) => q.and(used, q.not(q.eq(t, zero))),
+            None => used,
+        };
+        if !q.any(on) {
             return;
         }
         // The force on body j (frame i) and the moments about both centres of gravity, the
         // arms carried by the bodies' rotations (`turn_i`, `turn_j`).
-        let fj = match rotation {
-            Some(rotation) => sub3(q, turned(q, rotation, force), force),
-            // ρ × f − f with ρ = 0.
-            None => sub3(q, splat3(q, [0.0; 3]), force),
-        };
         let arm_i = add3(q, ai, turn_i);
         let arm_j = add3(q, aj, turn_j);
-        let (mi, mj) = match couple {
-            Some(couple) => {
-                let couple_j = match rotation {
-                    Some(rotation) => sub3(q, couple, turned(q, rotation, couple)),
-                    None => couple,
-                };
-                (
-                    add3(q, cross3(q, arm_i, force), couple),
-                    add3(q, cross3(q, arm_j, fj), couple_j),
-                )
+        let (fj, mi, mj) = if A < 3 {
+            // f = f_A·e_A: ρ × f, f_i × arms and f_j × arms by their terms in f_A.
+            let fa = force[A];
+            match rotation {
+                Some(rotation) => {
+                    let fj = sub3(q, turned_along::<Q, A>(q, rotation, fa), force);
+                    (fj, cross_along::<Q, A>(q, arm_i, fa), cross3(q, arm_j, fj))
+                }
+                None => {
+                    let fj = q.sub(zero, fa);
+                    (
+                        along::<Q, A>(q, fj),
+                        cross_along::<Q, A>(q, arm_i, fa),
+                        cross_along::<Q, A>(q, arm_j, fj),
+                    )
+                }
             }
-            None => (cross3(q, arm_i, force), cross3(q, arm_j, fj)),
+        } else {
+            let fj = match rotation {
+                Some(rotation) => sub3(q, turned(q, rotation, force), force),
+                // ρ × f − f with ρ = 0.
+                None => sub3(q, splat3(q, [0.0; 3]), force),
+            };
+            match couple {
+                Some(couple) => {
+                    let couple_j = match rotation {
+                        Some(rotation) => sub3(q, couple, turned(q, rotation, couple)),
+                        None => couple,
+                    };
+                    (
+                        fj,
+                        add3(q, cross3(q, arm_i, force), couple),
+                        add3(q, cross3(q, arm_j, fj), couple_j),
+                    )
+                }
+                None => (fj, cross3(q, arm_i, force), cross3(q, arm_j, fj)),
+            }
         };
         // The lanes' sums, idle and unused lanes left out, added to the two bodies (a
         // wheelset's spin slot takes no moment: its axleboxes do not spin).
-        let on: Lanes = std::array::from_fn(|l| if l < b.count && !idle(l) { 1.0 } else { 0.0 });
-        let on = q.lt(zero, q.load(on));
         let (force, mi) = (mask3(q, on, force), mask3(q, on, mi));
         let (fj, mj) = (mask3(q, on, fj), mask3(q, on, mj));
         let first = q.sum4([force[0], force[1], force[2], mi[0]]);
