@@ -815,8 +815,10 @@ mod tests {
             prop_assert_eq!(bits(&expected.forces), bits(&portable.forces));
             prop_assert_eq!(wheels(&expected.wheels), wheels(&ws.wheels));
             prop_assert_eq!(wheels(&expected.wheels), wheels(&portable.wheels));
-            // Something touched.
-            prop_assert!(expected.wheels.iter().flatten().any(|f| f.q > 0.0));
+            // A case counts where something touched: on rigid rails a dip of the
+            // irregularities under every wheel (their approach is a tenth of a millimetre) can
+            // lift them all, and then the bits compared are zeros (proptest tries another).
+            prop_assume!(expected.wheels.iter().flatten().any(|f| f.q > 0.0));
         }
     }
 }
