@@ -298,9 +298,6 @@ pub(super) struct Batch {
     ai: [Lanes; 3],
     aj: [Lanes; 3],
     pj: [Lanes; 3],
-    /// The one axis of body i's frame that the lanes' forces act on (a stop's, a one-axis
-    /// friction element's), or 3 (any).
-    single: usize,
     kind: Kind,
 }
 
@@ -511,11 +508,6 @@ impl Batch {
             }
         };
         let first = lane(0);
-        let single = match kind {
-            Kind::Stop { axis, .. } => axis,
-            Kind::Friction { n: 1, axes, .. } => axes[0],
-            Kind::Shear { .. } | Kind::Friction { .. } | Kind::Spring { .. } => 3,
-        };
         Self {
             count: slots.len(),
             used: std::array::from_fn(|l| if l < slots.len() { 1.0 } else { 0.0 }),
@@ -528,7 +520,6 @@ impl Batch {
             ai: by3(&|c| c.ai),
             aj: by3(&|c| c.aj),
             pj: by3(&|c| c.pj),
-            single,
             kind,
         }
     }
@@ -617,36 +608,6 @@ fn turned<Q: Quad>(q: Q, (rx, rz): (Q::V, Q::V), x: V3<Q>) -> V3<Q> {
         q.sub(q.mul(rz, x[0]), q.mul(rx, x[2])),
         q.mul(rx, x[1]),
     ]
-}
-
-/// The vector x·e_A (zeros on the other axes).
-#[inline(always)]
-fn along<Q: Quad, const A: usize>(q: Q, x: Q::V) -> V3<Q> {
-    let mut v = [q.splat(0.0); 3];
-    v[A] = x;
-    v
-}
-
-/// ρ × (x·e_A) ([`turned`] without its products with zero).
-#[inline(always)]
-fn turned_along<Q: Quad, const A: usize>(q: Q, (rx, rz): (Q::V, Q::V), x: Q::V) -> V3<Q> {
-    let zero = q.splat(0.0);
-    match A {
-        0 => [zero, q.mul(rz, x), zero],
-        1 => [q.sub(zero, q.mul(rz, x)), zero, q.mul(rx, x)],
-        _ => [zero, q.sub(zero, q.mul(rx, x)), zero],
-    }
-}
-
-/// a × (x·e_A) ([`cross3`] without its products with zero).
-#[inline(always)]
-fn cross_along<Q: Quad, const A: usize>(q: Q, a: V3<Q>, x: Q::V) -> V3<Q> {
-    let zero = q.splat(0.0);
-    match A {
-        0 => [zero, q.mul(a[2], x), q.sub(zero, q.mul(a[1], x))],
-        1 => [q.sub(zero, q.mul(a[2], x)), zero, q.mul(a[0], x)],
-        _ => [q.mul(a[1], x), q.sub(zero, q.mul(a[0], x)), zero],
-    }
 }
 
 /// A vector in every lane.
@@ -902,7 +863,7 @@ impl Model {
     #[inline(always)]
     fn all_batches<Q: Quad>(&self, q: Q, slider: &[f64], statics: bool, ws: &mut Workspace) {
         for b in &self.batches.before {
-            self.any_batch(q, b, slider, ws);
+            self.batch(q, b, slider, ws);
         }
         if statics {
             for b in &self.batches.friction {
@@ -912,31 +873,15 @@ impl Model {
             }
         } else {
             for b in &self.batches.friction {
-                self.any_batch(q, b, slider, ws);
+                self.batch(q, b, slider, ws);
             }
         }
     }
 
-    /// One batch, by [`Batch::single`]: forces along one known axis make most of the
-    /// deflection's and the moments' terms vanish ([`Model::batch`]).
-    #[inline(always)]
-    fn any_batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
-        match b.single {
-            0 => self.batch::<Q, 0>(q, b, slider, ws),
-            1 => self.batch::<Q, 1>(q, b, slider, ws),
-            2 => self.batch::<Q, 2>(q, b, slider, ws),
-            _ => self.batch::<Q, 3>(q, b, slider, ws),
-        }
-    }
-
-    /// One batch: the deflection, the kind's law, the forces and moments on both bodies. With
-    /// `A` < 3 the force acts along axis `A` of body i's frame alone (a stop, a one-axis friction
-    /// element): the deflection's other components are not computed, and the cross products
-    /// with the force keep only their terms in its component (the others are products with
-    /// zero, which add nothing but the sign of a zero).
+    /// One batch: the deflection, the kind's law, the forces and moments on both bodies.
     #[inline(always)]
     #[allow(clippy::too_many_lines)]
-    fn batch<Q: Quad, const A: usize>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
+    fn batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
         // (No closure calls the vector operations: a closure is compiled without the target
         // features of the function it is written in, and could not inline them.)
         let zero = q.splat(0.0);
@@ -991,15 +936,14 @@ impl Model {
                 solid_stiffness,
                 solid_travel,
             } => {
-                let axis = if A < 3 { A } else { *axis };
-                let d = delta[axis];
+                let d = delta[*axis];
                 let (k, f0, w) = (q.load(*stiffness), q.load(*preload), q.load(*smoothing));
                 let (k2, t2) = (q.load(*solid_stiffness), q.load(*solid_travel));
                 let positive = stop_force(q, q.sub(d, q.load(*high)), k, f0, w, k2, t2);
                 let negative = stop_force(q, q.sub(q.load(*low), d), k, f0, w, k2, t2);
                 let mut f = [zero; 3];
-                f[axis] = q.sub(positive, negative);
-                (f, q.add(positive, negative), None, Some(f[axis]))
+                f[*axis] = q.sub(positive, negative);
+                (f, q.add(positive, negative), None, Some(f[*axis]))
             }
             Kind::Friction {
                 axes,
@@ -1016,7 +960,7 @@ impl Model {
                 let mut f = [zero; 3];
                 if *n == 1 {
                     // `StickSlip::force` and `slider_rate` on one axis: |t| for √(t² + 0²).
-                    let a = if A < 3 { A } else { axes[0] };
+                    let a = axes[0];
                     let t = trial(q, stick, delta[a], slider, offset, 0);
                     let size = q.abs(t);
                     let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
@@ -1097,43 +1041,23 @@ impl Model {
         // arms carried by the bodies' rotations (`turn_i`, `turn_j`).
         let arm_i = add3(q, ai, turn_i);
         let arm_j = add3(q, aj, turn_j);
-        let (fj, mi, mj) = if A < 3 {
-            // f = f_A·e_A: ρ × f, f_i × arms and f_j × arms by their terms in f_A.
-            let fa = force[A];
-            match rotation {
-                Some(rotation) => {
-                    let fj = sub3(q, turned_along::<Q, A>(q, rotation, fa), force);
-                    (fj, cross_along::<Q, A>(q, arm_i, fa), cross3(q, arm_j, fj))
-                }
-                None => {
-                    let fj = q.sub(zero, fa);
-                    (
-                        along::<Q, A>(q, fj),
-                        cross_along::<Q, A>(q, arm_i, fa),
-                        cross_along::<Q, A>(q, arm_j, fj),
-                    )
-                }
+        let fj = match rotation {
+            Some(rotation) => sub3(q, turned(q, rotation, force), force),
+            // ρ × f − f with ρ = 0.
+            None => sub3(q, splat3(q, [0.0; 3]), force),
+        };
+        let (mi, mj) = match couple {
+            Some(couple) => {
+                let couple_j = match rotation {
+                    Some(rotation) => sub3(q, couple, turned(q, rotation, couple)),
+                    None => couple,
+                };
+                (
+                    add3(q, cross3(q, arm_i, force), couple),
+                    add3(q, cross3(q, arm_j, fj), couple_j),
+                )
             }
-        } else {
-            let fj = match rotation {
-                Some(rotation) => sub3(q, turned(q, rotation, force), force),
-                // ρ × f − f with ρ = 0.
-                None => sub3(q, splat3(q, [0.0; 3]), force),
-            };
-            match couple {
-                Some(couple) => {
-                    let couple_j = match rotation {
-                        Some(rotation) => sub3(q, couple, turned(q, rotation, couple)),
-                        None => couple,
-                    };
-                    (
-                        fj,
-                        add3(q, cross3(q, arm_i, force), couple),
-                        add3(q, cross3(q, arm_j, fj), couple_j),
-                    )
-                }
-                None => (fj, cross3(q, arm_i, force), cross3(q, arm_j, fj)),
-            }
+            None => (cross3(q, arm_i, force), cross3(q, arm_j, fj)),
         };
         // The lanes' sums, idle and unused lanes left out, added to the two bodies (a
         // wheelset's spin slot takes no moment: its axleboxes do not spin).
