@@ -31,6 +31,15 @@
 //! the heading and cant differences as a small rotation), so a curve's versine, the yaw between
 //! a bogie's wheelsets and the track's twist deflect the elements as they should. The deflection
 //! is δ = r_j − r_i − (P_j − P_i); its rate is taken without the frames' own rates.
+//!
+//! # Evaluation
+//! [`Model::forces`] takes the terms of s alone first (each body's frame, gravity and the
+//! frames' inertia, each pair's relative frame, the rails under each wheelset; a run's
+//! workspace reuses them between evaluations at the same s and speed, RK4's second and third
+//! stages and its fourth and the next step's first), then the force elements four at a time
+//! (`model::lanes`), then the wheel–rail contact four patches at a time (`model::wheels`). Both lane
+//! evaluations perform the scalar formulas' IEEE operations in their order, so a run's bits do
+//! not depend on the machine or on the grouping.
 
 use crate::creep::CreepModel;
 use crate::error::{Result, SimulationError};

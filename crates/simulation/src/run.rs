@@ -528,29 +528,30 @@ fn integrate_with<E>(
         previous = Some(t);
         std::mem::swap(&mut before, &mut now);
         std::mem::swap(&mut before_pos, &mut now_pos);
-        for i in 0..n {
-            tmp[i] = y[i] + 0.5 * h * k1[i];
+        // (Zipped slices: no bounds checks, so the loops vectorise; the same operations.)
+        for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k1) {
+            *x = y + 0.5 * h * k;
         }
         model
             .rates(&stage(t + 0.5 * h), at(t + 0.5 * h), &tmp, &mut k2, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k2);
-        for i in 0..n {
-            tmp[i] = y[i] + 0.5 * h * k2[i];
+        for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k2) {
+            *x = y + 0.5 * h * k;
         }
         model
             .rates(&stage(t + 0.5 * h), at(t + 0.5 * h), &tmp, &mut k3, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k3);
-        for i in 0..n {
-            tmp[i] = y[i] + h * k3[i];
+        for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k3) {
+            *x = y + h * k;
         }
         model
             .rates(&stage(t + h), at(t + h), &tmp, &mut k4, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k4);
-        for i in 0..n {
-            y[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        for ((((y, &k1), &k2), &k3), &k4) in y.iter_mut().zip(&k1).zip(&k2).zip(&k3).zip(&k4) {
+            *y += h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4);
         }
         t += h;
         steps += 1;

@@ -1,6 +1,7 @@
 //! Tabulated elastic wheel–rail contact: one table per wheel and rail pair over the wheel's
-//! lateral position relative to its own rail, with up to two patches per wheel (tread and
-//! flange), Hertz normal contact and Kalker's linear coefficients at a reference load.
+//! lateral position relative to its own rail, with up to three patches per wheel (tread, flange
+//! root and flange flank: zones split where the single contact jumps), Hertz normal contact and
+//! Kalker's linear coefficients at a reference load.
 //!
 //! # Model
 //! Per side, lateral coordinates η are measured outwards from the track centre and z upwards, as

@@ -832,6 +832,10 @@ impl Model {
             }
             let size = q.sqrt(q.add(q.mul(t[0], t[0]), q.mul(t[1], t[1])));
             let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
+            // Every lane sticking: its sliders stay (and the division is not needed).
+            if !q.any(saturated) {
+                continue;
+            }
             let keep = q.div(limit, size);
             for m in 0..*n {
                 let moved = q.sub(u[m], q.div(q.mul(t[m], keep), stick));
