@@ -991,6 +991,34 @@ impl StickSlip {
     }
 }
 
+/// The curve of the lanes' tests: 50 m of tangent, a 60 m clothoid and 200 m of R = 250 m to the
+/// left with 150 mm cant, on 1 435 mm gauge, sampled as a run samples it.
+#[cfg(test)]
+fn test_curve() -> crate::geometry::TrackGeometry {
+    use raildyn_track::{CurveDirection, Element as TrackElement, Layout, TransitionShape};
+    let layout = Layout::new(
+        "curve",
+        1.435,
+        1.5,
+        &[
+            TrackElement::Tangent { length: 50.0 },
+            TrackElement::Transition {
+                length: 60.0,
+                shape: TransitionShape::Clothoid,
+            },
+            TrackElement::Curve {
+                length: 200.0,
+                radius: 250.0,
+                direction: CurveDirection::Left,
+                cant: 0.15,
+            },
+        ],
+    )
+    .expect("a valid layout");
+    crate::geometry::TrackGeometry::new(&layout, crate::geometry::KNOT_SPACING)
+        .expect("a valid geometry")
+}
+
 /// A body's six position (or rate) values, with a wheelset's spin slot zeroed (force elements
 /// see the axleboxes, which do not spin).
 fn body_state(values: &[f64], b: usize, wheelset: bool) -> [f64; DOF] {

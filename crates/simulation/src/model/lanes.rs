@@ -1094,10 +1094,9 @@ impl Model {
 mod tests {
     use super::*;
     use crate::file::{VehicleOptions, read};
-    use crate::geometry::{KNOT_SPACING, TrackGeometry};
+    use crate::geometry::TrackGeometry;
     use crate::model::TrackInput;
     use proptest::prelude::*;
-    use raildyn_track::{CurveDirection, Element as TrackElement, Layout, TransitionShape};
     use std::sync::OnceLock;
 
     /// The Shimms wagon (Lenoir links with a failed one, so that friction loads differ) in
@@ -1114,26 +1113,7 @@ mod tests {
             let mut vehicle = read(&path, &options).expect("the fixture reads");
             let statics =
                 crate::run::static_equilibrium(&mut vehicle.model).expect("statics converge");
-            let layout = Layout::new(
-                "curve",
-                1.435,
-                1.5,
-                &[
-                    TrackElement::Tangent { length: 50.0 },
-                    TrackElement::Transition {
-                        length: 60.0,
-                        shape: TransitionShape::Clothoid,
-                    },
-                    TrackElement::Curve {
-                        length: 200.0,
-                        radius: 250.0,
-                        direction: CurveDirection::Left,
-                        cant: 0.15,
-                    },
-                ],
-            )
-            .expect("a valid layout");
-            let geometry = TrackGeometry::new(&layout, KNOT_SPACING).expect("a valid geometry");
+            let geometry = crate::model::test_curve();
             (vehicle.model, statics.state, geometry)
         })
     }

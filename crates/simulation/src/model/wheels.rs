@@ -584,13 +584,10 @@ impl Model {
 mod tests {
     use super::*;
     use crate::file::{VehicleOptions, read};
-    use crate::geometry::{KNOT_SPACING, TrackGeometry};
+    use crate::geometry::TrackGeometry;
     use crate::model::{add, cross, faded, rails_at, scale};
     use proptest::prelude::*;
-    use raildyn_track::{
-        CurveDirection, Element as TrackElement, Irregularities, Layout, Spectrum,
-        SynthesisOptions, TransitionShape, synthesize,
-    };
+    use raildyn_track::{Irregularities, Spectrum, SynthesisOptions, synthesize};
     use std::sync::OnceLock;
 
     /// The contact of one wheelset patch by patch: the scalar formulas of
@@ -710,26 +707,7 @@ mod tests {
                     (vehicle.model, statics.state)
                 })
                 .collect();
-            let layout = Layout::new(
-                "curve",
-                1.435,
-                1.5,
-                &[
-                    TrackElement::Tangent { length: 50.0 },
-                    TrackElement::Transition {
-                        length: 60.0,
-                        shape: TransitionShape::Clothoid,
-                    },
-                    TrackElement::Curve {
-                        length: 200.0,
-                        radius: 250.0,
-                        direction: CurveDirection::Left,
-                        cant: 0.15,
-                    },
-                ],
-            )
-            .expect("a valid layout");
-            let geometry = TrackGeometry::new(&layout, KNOT_SPACING).expect("a valid geometry");
+            let geometry = crate::model::test_curve();
             // Short waves only (1–10 m): rails that move against each other and under each
             // wheelset by about a millimetre, rather than lifted or lowered as a whole.
             let erri = Spectrum::from_name("erri-high", 1.0).expect("a spectrum");
