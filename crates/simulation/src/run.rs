@@ -528,7 +528,7 @@ fn integrate_with<E>(
         previous = Some(t);
         std::mem::swap(&mut before, &mut now);
         std::mem::swap(&mut before_pos, &mut now_pos);
-        // (Zipped slices: no bounds checks, so the loops vectorise; the same operations.)
+        // (Zipped slices, without bounds checks; the same operations as indexed ones.)
         for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k1) {
             *x = y + 0.5 * h * k;
         }

@@ -651,6 +651,15 @@ fn deflection<Q: Quad>(
     (delta, turn_i, turn_j, rotation)
 }
 
+/// The lanes' [`deflection`] at the bodies' displacements `pos` (a state's first block, spin
+/// slots as stored), with the relative frames of the last evaluation in `ws`.
+#[inline(always)]
+fn deflection_at<Q: Quad>(q: Q, b: &Batch, pos: &[f64], ws: &Workspace) -> V3<Q> {
+    let state_i = super::body_state(pos, b.bi, b.wheelset_i);
+    let state_j = super::body_state(pos, b.bj, b.wheelset_j);
+    deflection(q, b, &state_i, &state_j, ws.relative[b.pair]).0
+}
+
 /// The deflection's rate, without the frames' own rates.
 #[inline(always)]
 fn rate<Q: Quad>(
@@ -771,9 +780,7 @@ impl Model {
             else {
                 continue;
             };
-            let state_i = super::body_state(pos, b.bi, b.wheelset_i);
-            let state_j = super::body_state(pos, b.bj, b.wheelset_j);
-            let (delta, _, _, _) = deflection(q, b, &state_i, &state_j, ws.relative[b.pair]);
+            let delta = deflection_at(q, b, pos, ws);
             for m in 0..*n {
                 let u = q.store(delta[axes[m]]);
                 for l in 0..b.count {
@@ -816,9 +823,7 @@ impl Model {
             else {
                 continue;
             };
-            let state_i = super::body_state(pos, b.bi, b.wheelset_i);
-            let state_j = super::body_state(pos, b.bj, b.wheelset_j);
-            let (delta, _, _, _) = deflection(q, b, &state_i, &state_j, ws.relative[b.pair]);
+            let delta = deflection_at(q, b, pos, ws);
             let limit = self.limit(q, friction, normal, links, &ws.signals);
             let stick = q.load(*stick);
             // `StickSlip::project`: the trial force on the first n axes, 0 beyond.
