@@ -159,8 +159,10 @@ impl TrackGeometry {
 #[inline]
 fn turned((sin, cos): (f64, f64), delta: f64) -> (f64, f64) {
     let d2 = delta * delta;
-    let c = 1.0 - 0.5 * d2 * (1.0 - d2 / 12.0);
-    let s = delta * (1.0 - d2 / 6.0);
+    // d²/12 as (d²/6)/2: halving is exact, so one division gives both quotients' bits.
+    let sixth = d2 / 6.0;
+    let c = 1.0 - 0.5 * d2 * (1.0 - 0.5 * sixth);
+    let s = delta * (1.0 - sixth);
     (sin * c + cos * s, cos * c - sin * s)
 }
 

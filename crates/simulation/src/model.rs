@@ -229,8 +229,8 @@ pub struct Model {
     sliders: usize,
     /// Per wheelset, the body that takes the braking torque's reaction.
     brake_reaction: Vec<Option<usize>>,
-    /// Static signals F_k,static of the elements (from the static equilibrium).
-    pub static_signals: Vec<f64>,
+    /// Static signals F_k,static of the elements (from the static equilibrium) [N].
+    static_signals: Vec<f64>,
     /// The distinct (body i, body j) pairs that elements join.
     pairs: Vec<(usize, usize)>,
     /// The elements compiled to flat records (see [`Compiled`]), friction elements last; they
@@ -741,6 +741,32 @@ impl Model {
         let nb = self.bodies.len();
         let (head, slider) = state.split_at_mut(2 * DOF * nb);
         self.project_batches(&head[..DOF * nb], slider, ws);
+    }
+
+    /// The elements' static signals F_k,static [N], element by element (zeros until
+    /// [`Model::set_static_signals`]; the static equilibrium sets them): the references of the
+    /// friction elements' load links.
+    pub fn static_signals(&self) -> &[f64] {
+        &self.static_signals
+    }
+
+    /// Sets the elements' static signals F_k,static [N], one per element (as
+    /// [`Model::signals`] gives them).
+    ///
+    /// # Errors
+    /// [`SimulationError::Invalid`] for a length other than the number of elements.
+    pub fn set_static_signals(&mut self, signals: &[f64]) -> Result<()> {
+        if signals.len() != self.elements.len() {
+            #[allow(clippy::cast_precision_loss)]
+            return Err(SimulationError::Invalid {
+                name: "number of static signals",
+                expected: "one per element",
+                value: signals.len() as f64,
+            });
+        }
+        self.static_signals = signals.to_vec();
+        self.batches.set_references(signals);
+        Ok(())
     }
 
     /// The signals of the last evaluation (element k's axial, stop or friction force) [N].

@@ -191,7 +191,8 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
         }
     }
     model.forces(&track, s, &state, true, &mut ws)?;
-    model.static_signals = model.signals(&ws).to_vec();
+    let signals = model.signals(&ws).to_vec();
+    model.set_static_signals(&signals)?;
     model.unload_sliders(&mut state, &ws);
     Ok(Statics {
         state,

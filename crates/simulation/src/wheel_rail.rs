@@ -97,6 +97,24 @@ pub struct PatchRow {
     pub coefficients: [f64; 4],
 }
 
+/// The fields of a tabulated patch that [`WheelRailTable::rest`] gives (units as
+/// [`PatchRow`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PatchRest {
+    /// sin δ [-].
+    pub sin: f64,
+    /// Rolling radius r [m].
+    pub radius: f64,
+    /// Hertz constant K [N/m^{3/2}].
+    pub stiffness: f64,
+    /// (K/N_ref)^{1/3} [m^{-1/2}].
+    pub size: f64,
+    /// Semi-axes (a, b) at N_ref [m].
+    pub semi_axes: (f64, f64),
+    /// Kalker's f₁₁, f₂₂ [N], f₂₃ [N·m], f₃₃ [N·m²] at N_ref.
+    pub coefficients: [f64; 4],
+}
+
 /// A patch at the current load: what the creep law and the force assembly need.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PatchAt {
@@ -474,6 +492,39 @@ impl WheelRailTable {
                     lerp(a.eta, b.eta),
                     lerp(a.trig.1, b.trig.1),
                 )
+            }
+        }
+    }
+
+    /// The fields of patch `p` at `at` beyond [`WheelRailTable::head`]'s that a loaded patch
+    /// needs: (sin δ [-], r [m], K [N/m^{3/2}], size [m^{-1/2}], (a, b) [m], Kalker's
+    /// coefficients), computed as [`WheelRailTable::row`] computes them.
+    #[inline]
+    pub fn rest(&self, at: (usize, f64), p: usize) -> PatchRest {
+        match self.blend(at, p) {
+            Blend::Kept(row, _) => PatchRest {
+                sin: row.trig.0,
+                radius: row.radius,
+                stiffness: row.stiffness,
+                size: row.size,
+                semi_axes: row.semi_axes,
+                coefficients: row.coefficients,
+            },
+            Blend::Between(a, b, t) => {
+                let lerp = |a: f64, b: f64| a + t * (b - a);
+                PatchRest {
+                    sin: lerp(a.trig.0, b.trig.0),
+                    radius: lerp(a.radius, b.radius),
+                    stiffness: lerp(a.stiffness, b.stiffness),
+                    size: lerp(a.size, b.size),
+                    semi_axes: (
+                        lerp(a.semi_axes.0, b.semi_axes.0),
+                        lerp(a.semi_axes.1, b.semi_axes.1),
+                    ),
+                    coefficients: std::array::from_fn(|k| {
+                        lerp(a.coefficients[k], b.coefficients[k])
+                    }),
+                }
             }
         }
     }

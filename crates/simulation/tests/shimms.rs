@@ -70,7 +70,7 @@ fn crate_statics(v: &mut Vehicle) -> Result<Solution, String> {
     Ok(Solution {
         q: s.wheels.iter().map(|[l, r]| [l.q, r.q]).collect(),
         positions: s.state[..DOF * nb].to_vec(),
-        signals: v.model.static_signals.clone(),
+        signals: v.model.static_signals().to_vec(),
         iterations: s.iterations,
     })
 }

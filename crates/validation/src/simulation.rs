@@ -53,7 +53,7 @@ pub(super) fn statics(c: &StaticsCase) -> Result<f64, String> {
                 .iter()
                 .position(|e| e.name == name)
                 .ok_or_else(|| format!("no element '{name}' in {}", c.vehicle))?;
-            Ok(v.model.static_signals[k] / 1e3)
+            Ok(v.model.static_signals()[k] / 1e3)
         }
         other => Err(format!(
             "unknown quantity '{other}' (total_mass_kg, mean_wheel_load_kn, element_force_kn)"

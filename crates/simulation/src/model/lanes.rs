@@ -330,9 +330,8 @@ enum Kind {
         friction: Lanes,
         normal: Lanes,
         stick: Lanes,
-        /// The load links by link and lane: the linked element, c_k [-], and 1 where the lane
-        /// has that link (0: none, the term left out).
-        links: Vec<([usize; LANES], Lanes, Lanes)>,
+        /// The load links, link by link.
+        links: Vec<Link>,
         offset: [usize; LANES],
     },
     Spring {
@@ -340,6 +339,19 @@ enum Kind {
         damping: [Lanes; 3],
         preload: [Lanes; 3],
     },
+}
+
+/// One load link of a friction batch, by lane.
+#[derive(Debug, Clone)]
+struct Link {
+    /// The linked element.
+    k: [usize; LANES],
+    /// c_k [-].
+    c: Lanes,
+    /// 1 where the lane has this link (0: none, the term left out).
+    has: Lanes,
+    /// The linked element's static signal F_k,static [N] ([`Model::static_signals`]).
+    reference: Lanes,
 }
 
 /// The batches of a model: the elements before the friction elements (whose loads read their
@@ -390,6 +402,20 @@ impl Batches {
             }
         }
         out
+    }
+}
+
+impl Batches {
+    /// Every friction batch's link references set from the elements' static signals `signals`
+    /// [N] (one per element).
+    pub(super) fn set_references(&mut self, signals: &[f64]) {
+        for b in &mut self.friction {
+            if let Kind::Friction { links, .. } = &mut b.kind {
+                for link in links {
+                    link.reference = std::array::from_fn(|l| signals[link.k[l]]);
+                }
+            }
+        }
     }
 }
 
@@ -475,13 +501,14 @@ impl Batch {
                         (0..most)
                             .map(|m| {
                                 let at = |l: usize| of(l).get(m).copied();
-                                (
-                                    std::array::from_fn(|l| at(l).map_or(0, |x| x.0)),
-                                    std::array::from_fn(|l| at(l).map_or(0.0, |x| x.1)),
-                                    std::array::from_fn(
-                                        |l| if at(l).is_some() { 1.0 } else { 0.0 },
-                                    ),
-                                )
+                                Link {
+                                    k: std::array::from_fn(|l| at(l).map_or(0, |x| x.0)),
+                                    c: std::array::from_fn(|l| at(l).map_or(0.0, |x| x.1)),
+                                    has: std::array::from_fn(|l| {
+                                        if at(l).is_some() { 1.0 } else { 0.0 }
+                                    }),
+                                    reference: [0.0; LANES],
+                                }
                             })
                             .collect()
                     },
@@ -753,16 +780,18 @@ impl Model {
         q: Q,
         friction: &Lanes,
         normal: &Lanes,
-        links: &[([usize; LANES], Lanes, Lanes)],
+        links: &[Link],
         signals: &[f64],
     ) -> Q::V {
         let zero = q.splat(0.0);
         let mut sum = q.splat(-0.0);
-        for (k, c, has) in links {
-            let signal = q.load(std::array::from_fn(|l| signals[k[l]]));
-            let reference = q.load(std::array::from_fn(|l| self.static_signals[k[l]]));
-            let term = q.add(sum, q.mul(q.load(*c), q.sub(signal, reference)));
-            sum = q.select(q.lt(zero, q.load(*has)), term, sum);
+        for link in links {
+            let signal = q.load(std::array::from_fn(|l| signals[link.k[l]]));
+            let term = q.add(
+                sum,
+                q.mul(q.load(link.c), q.sub(signal, q.load(link.reference))),
+            );
+            sum = q.select(q.lt(zero, q.load(link.has)), term, sum);
         }
         // f64::max(x, 0): x where x > 0, else 0 (NaN included).
         let n = q.add(q.load(*normal), sum);
@@ -973,7 +1002,12 @@ impl Model {
                     let t = trial(q, stick, delta[a], slider, offset, 0);
                     let size = q.abs(t);
                     let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
-                    f[a] = q.select(saturated, q.mul(t, q.div(limit, size)), t);
+                    // The division only where a lane slips.
+                    f[a] = if q.any(saturated) {
+                        q.select(saturated, q.mul(t, q.div(limit, size)), t)
+                    } else {
+                        t
+                    };
                     let loading = q.and(
                         q.le(limit, size),
                         q.or(q.eq(size, zero), q.le(zero, q.mul(t, rate[a]))),
@@ -1025,12 +1059,13 @@ impl Model {
                 (f, f[2], None, None)
             }
         };
+        // Every lane stored: an unused lane repeats lane 0's element and its value, bit for bit.
         let signal = q.store(signal);
-        for (&k, &x) in b.k.iter().zip(&signal).take(b.count) {
+        for (&k, &x) in b.k.iter().zip(&signal) {
             ws.signals[k] = x;
         }
         if let Some((offset, n, dz)) = slider_rates {
-            for (l, &at) in offset.iter().enumerate().take(b.count) {
+            for (l, &at) in offset.iter().enumerate() {
                 for (m, dz) in dz.iter().enumerate().take(n) {
                     ws.slider_rates[at + m] = dz[l];
                 }

@@ -153,12 +153,11 @@ impl Model {
         let queued = self.queue_patches(track, s, pos, vel, ws)?;
         let groups = queued.div_ceil(LANES);
         // The last group's unused lanes repeat its first patch (results unread).
-        if queued % LANES != 0 {
-            let group = &mut ws.contact.queued[groups - 1];
-            for field in group.iter_mut() {
-                for l in queued % LANES..LANES {
-                    field[l] = field[0];
-                }
+        let used = queued % LANES;
+        if used != 0 {
+            for field in &mut ws.contact.queued[groups - 1] {
+                let first = field[0];
+                *field = std::array::from_fn(|l| if l < used { field[l] } else { first });
             }
         }
         let speed = track.speed;
@@ -237,12 +236,12 @@ impl Model {
                         ws.contact.slots[w][wheel][p] = OPEN;
                         continue;
                     }
-                    let row = table.row(at, p);
-                    let sin = row.trig.0;
+                    let row = table.rest(at, p);
+                    let sin = row.sin;
                     // The wheel's velocity relative to the rail at the patch, across (y) and
                     // up (z); the approach rate along the normal n = (0, −s·sin δ, cos δ): −v·n.
                     let lateral = dq[1] + dq[3] * row.radius - dy_rail - v * q[5];
-                    let vertical = dq[2] + side * dq[3] * row.eta - dz_rail;
+                    let vertical = dq[2] + side * dq[3] * eta - dz_rail;
                     let approach_rate = side * sin * (dq[1] - dy_rail) - cos * vertical;
                     let values = [
                         approach,
@@ -253,7 +252,7 @@ impl Model {
                         sin,
                         cos,
                         row.radius,
-                        row.eta,
+                        eta,
                         row.stiffness,
                         row.size,
                         row.semi_axes.0,
