@@ -121,10 +121,8 @@ impl TrackGeometry {
                 value: s,
             });
         }
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let i = (u as usize).min(self.knots.len() - 2);
-        #[allow(clippy::cast_precision_loss)]
-        let t = u - i as f64;
+        let i = whole_and_fraction(u).0.min(self.knots.len() - 2);
+        let t = fraction(u, i);
         let (a, b) = (&self.knots[i], &self.knots[i + 1]);
         let h = self.spacing;
         let lerp = |p: f64, q: f64| p + t * (q - p);
@@ -152,6 +150,24 @@ impl TrackGeometry {
             plan: (hermite(a.x, ca, b.x, cb), hermite(a.y, sa, b.y, sb)),
         })
     }
+}
+
+/// ⌊x⌋ as an index and the fraction x − ⌊x⌋ [-], for x ≥ 0 (not NaN; ⌊x⌋ saturates at
+/// 2⁶³ − 1): the values of `x as usize` and `x - i as f64`, through i64, which x86-64 converts
+/// in one instruction each way (u64 takes several).
+#[inline]
+pub(crate) fn whole_and_fraction(x: f64) -> (usize, f64) {
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let i = x as i64 as usize;
+    (i, fraction(x, i))
+}
+
+/// x − i [-] for an index i = ⌊x⌋ (or below it) of [`whole_and_fraction`].
+#[inline]
+pub(crate) fn fraction(x: f64, i: usize) -> f64 {
+    #[allow(clippy::cast_possible_wrap, clippy::cast_precision_loss)]
+    let whole = i as i64 as f64;
+    x - whole
 }
 
 /// (sin, cos) of α + δ from those of α and a small δ (|δ| ≤ 10⁻³ rad between knots: the series

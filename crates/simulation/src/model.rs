@@ -1087,13 +1087,10 @@ fn rails_at(irregularities: Option<&Irregularities>, s: f64) -> Rails {
     if x.is_nan() || x < 0.0 {
         return Rails::default();
     }
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let i = x as usize;
+    let (i, t) = crate::geometry::whole_and_fraction(x);
     if i + 1 >= n {
         return Rails::default();
     }
-    #[allow(clippy::cast_precision_loss)]
-    let t = x - i as f64;
     let (a, b) = (irr.rails(i), irr.rails(i + 1));
     let (a, b) = ([a.0, a.1, a.2, a.3], [b.0, b.1, b.2, b.3]);
     Rails {

@@ -468,13 +468,10 @@ impl WheelRailTable {
         if x.is_nan() || x < 0.0 {
             return None;
         }
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let i = x as usize;
+        let (i, t) = crate::geometry::whole_and_fraction(x);
         if i + 1 >= self.rows.len() {
             return None;
         }
-        #[allow(clippy::cast_precision_loss)]
-        let t = x - i as f64;
         Some((i, t))
     }
 

@@ -268,10 +268,20 @@ fn dot3<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>) -> Q::V {
 #[inline(always)]
 fn cross3<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>) -> V3<Q> {
     [
-        q.sub(q.mul(a[1], b[2]), q.mul(a[2], b[1])),
-        q.sub(q.mul(a[2], b[0]), q.mul(a[0], b[2])),
-        q.sub(q.mul(a[0], b[1]), q.mul(a[1], b[0])),
+        cross_c(q, a, b, 0),
+        cross_c(q, a, b, 1),
+        cross_c(q, a, b, 2),
     ]
+}
+
+/// Component `c` of a × b ([`cross3`]).
+#[inline(always)]
+fn cross_c<Q: Quad>(q: Q, a: V3<Q>, b: V3<Q>, c: usize) -> Q::V {
+    match c {
+        0 => q.sub(q.mul(a[1], b[2]), q.mul(a[2], b[1])),
+        1 => q.sub(q.mul(a[2], b[0]), q.mul(a[0], b[2])),
+        _ => q.sub(q.mul(a[0], b[1]), q.mul(a[1], b[0])),
+    }
 }
 
 #[inline(always)]
@@ -629,12 +639,22 @@ fn plus_turned<Q: Quad>(q: Q, rotation: Turn<Q>, a: V3<Q>, x: V3<Q>) -> V3<Q> {
 
 /// ρ × x for ρ = (ρ_x, 0, ρ_z) ([`plus_turned`]).
 #[inline(always)]
-fn turned<Q: Quad>(q: Q, (rx, rz): (Q::V, Q::V), x: V3<Q>) -> V3<Q> {
+fn turned<Q: Quad>(q: Q, rotation: (Q::V, Q::V), x: V3<Q>) -> V3<Q> {
     [
-        q.sub(q.splat(0.0), q.mul(rz, x[1])),
-        q.sub(q.mul(rz, x[0]), q.mul(rx, x[2])),
-        q.mul(rx, x[1]),
+        turned_c(q, rotation, x, 0),
+        turned_c(q, rotation, x, 1),
+        turned_c(q, rotation, x, 2),
     ]
+}
+
+/// Component `c` of ρ × x ([`turned`]): x's components other than `c` read.
+#[inline(always)]
+fn turned_c<Q: Quad>(q: Q, (rx, rz): (Q::V, Q::V), x: V3<Q>, c: usize) -> Q::V {
+    match c {
+        0 => q.sub(q.splat(0.0), q.mul(rz, x[1])),
+        1 => q.sub(q.mul(rz, x[0]), q.mul(rx, x[2])),
+        _ => q.mul(rx, x[1]),
+    }
 }
 
 /// A vector in every lane.
@@ -702,6 +722,37 @@ fn rate<Q: Quad>(
     let vri = add3(q, vi, cross3(q, wi, ai));
     let vrj = add3(q, vj, cross3(q, wj, aj));
     sub3(q, plus_turned(q, rotation, vrj, vrj), vri)
+}
+
+/// Component `a` of [`rate`] alone, computed as there (a 1-D friction element reads no other).
+#[inline(always)]
+fn rate_axis<Q: Quad>(
+    q: Q,
+    vel: &[[f64; DOF]],
+    b: &Batch,
+    ai: V3<Q>,
+    aj: V3<Q>,
+    rotation: Turn<Q>,
+    a: usize,
+) -> Q::V {
+    let (vi, wi) = body(q, &vel[b.bi]);
+    let (vj, wj) = body(q, &vel[b.bj]);
+    let vri = q.add(vi[a], cross_c(q, wi, ai, a));
+    let vrj = match rotation {
+        None => q.add(vj[a], cross_c(q, wj, aj, a)),
+        Some(rotation) => {
+            // ρ × v_rj reads v_rj's components other than `a` (y for x and z; x and z for y).
+            let zero = q.splat(0.0);
+            let mut v = [zero; 3];
+            for c in 0..3 {
+                if c == a || (c == 1) != (a == 1) {
+                    v[c] = q.add(vj[c], cross_c(q, wj, aj, c));
+                }
+            }
+            q.add(v[a], turned_c(q, rotation, v, a))
+        }
+    };
+    q.sub(vrj, vri)
 }
 
 /// The stick force k_s·(u − z) of slider `m` of each lane.
@@ -994,7 +1045,6 @@ impl Model {
             } => {
                 let limit = self.limit(q, friction, normal, links, &ws.signals);
                 let stick = q.load(*stick);
-                let rate = rate(q, &ws.seen_vel, b, ai, aj, rotation);
                 let mut f = [zero; 3];
                 if *n == 1 {
                     // `StickSlip::force` and `slider_rate` on one axis: |t| for √(t² + 0²).
@@ -1008,15 +1058,17 @@ impl Model {
                     } else {
                         t
                     };
+                    let rate = rate_axis(q, &ws.seen_vel, b, ai, aj, rotation, a);
                     let loading = q.and(
                         q.le(limit, size),
-                        q.or(q.eq(size, zero), q.le(zero, q.mul(t, rate[a]))),
+                        q.or(q.eq(size, zero), q.le(zero, q.mul(t, rate))),
                     );
-                    let dz = q.store(q.select(loading, rate[a], zero));
+                    let dz = q.store(q.select(loading, rate, zero));
                     slider_rates = Some((*offset, 1, [dz, [0.0; LANES]]));
                     let size = q.abs(f[a]);
                     (f, size, None, Some(size))
                 } else {
+                    let rate = rate(q, &ws.seen_vel, b, ai, aj, rotation);
                     let t = [
                         trial(q, stick, delta[axes[0]], slider, offset, 0),
                         trial(q, stick, delta[axes[1]], slider, offset, 1),
