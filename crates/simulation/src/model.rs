@@ -432,14 +432,6 @@ impl Model {
             (0..elements.len())
                 .filter(|&k| matches!(elements[k].kind, ElementKind::Friction { .. })),
         );
-        let mut slider_offset = vec![0; elements.len()];
-        let mut sliders = 0;
-        for (k, e) in elements.iter().enumerate() {
-            if let ElementKind::Friction { axes, .. } = &e.kind {
-                slider_offset[k] = sliders;
-                sliders += axes.len();
-            }
-        }
         let brake_reaction = wheelsets
             .iter()
             .map(|&w| {
@@ -495,12 +487,13 @@ impl Model {
                     &prepared[k],
                     &bodies,
                     element_pair[k],
-                    slider_offset[k],
                     &mut compiled_links,
                 )
             })
             .collect();
         let batches = lanes::Batches::new(&compiled, &compiled_links);
+        // The sliders in the batches' order (`lanes`).
+        let sliders = batches.sliders();
         let singles = (0..compiled.len())
             .filter(|&slot| {
                 matches!(
@@ -824,7 +817,6 @@ enum Fast {
         stick: f64,
         /// Range of its links in the model's flat list.
         links: (usize, usize),
-        offset: usize,
     },
     Spring {
         stiffness: [f64; 3],
@@ -848,7 +840,6 @@ impl Compiled {
         g: &Prepared,
         bodies: &[Body],
         pair: usize,
-        offset: usize,
         links_out: &mut Vec<(usize, f64)>,
     ) -> Self {
         let fast = match &e.kind {
@@ -899,7 +890,6 @@ impl Compiled {
                     normal: *normal,
                     stick: *stick,
                     links: (from, links_out.len()),
-                    offset,
                 }
             }
             ElementKind::SpringDamper {

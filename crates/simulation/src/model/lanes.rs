@@ -342,7 +342,11 @@ enum Kind {
         stick: Lanes,
         /// The load links, link by link.
         links: Vec<Link>,
+        /// Each lane's first slider in the state's slider block (unused lanes: lane 0's).
         offset: [usize; LANES],
+        /// Whether the sliders are `offset[0]..offset[0] + LANES`, one per lane (1-D, every
+        /// lane used), loaded and stored as one vector.
+        contiguous: bool,
     },
     Spring {
         stiffness: [Lanes; 3],
@@ -411,7 +415,41 @@ impl Batches {
                 }
             }
         }
+        // The sliders in batch order, lane by lane (each element's axes together), so that a
+        // full 1-D batch's are four consecutive states.
+        let mut next = 0;
+        for b in &mut out.friction {
+            if let Kind::Friction {
+                n,
+                offset,
+                contiguous,
+                ..
+            } = &mut b.kind
+            {
+                let first = next;
+                for (l, at) in offset.iter_mut().enumerate() {
+                    *at = if l < b.count {
+                        next += *n;
+                        next - *n
+                    } else {
+                        first
+                    };
+                }
+                *contiguous = *n == 1 && b.count == LANES;
+            }
+        }
         out
+    }
+
+    /// Number of slider states (the friction elements' axes).
+    pub(super) fn sliders(&self) -> usize {
+        self.friction
+            .iter()
+            .map(|b| match &b.kind {
+                Kind::Friction { n, .. } => n * b.count,
+                _ => 0,
+            })
+            .sum()
     }
 }
 
@@ -491,9 +529,8 @@ impl Batch {
                         normal,
                         stick,
                         links,
-                        offset,
                         ..
-                    } => (friction, normal, stick, links, offset),
+                    } => (friction, normal, stick, links),
                     _ => unreachable!("a batch holds one kind"),
                 };
                 Kind::Friction {
@@ -522,7 +559,9 @@ impl Batch {
                             })
                             .collect()
                     },
-                    offset: std::array::from_fn(|l| get(l).4),
+                    // Set by `Batches::new`.
+                    offset: [0; LANES],
+                    contiguous: false,
                 }
             }
             Fast::Spring { .. } => {
@@ -762,11 +801,25 @@ fn trial<Q: Quad>(
     stick: Q::V,
     u: Q::V,
     slider: &[f64],
-    offset: &[usize; LANES],
+    (offset, contiguous): (&[usize; LANES], bool),
     m: usize,
 ) -> Q::V {
-    let z = q.load(std::array::from_fn(|l| slider[offset[l] + m]));
-    q.mul(stick, q.sub(u, z))
+    q.mul(stick, q.sub(u, sliders(q, slider, offset, contiguous, m)))
+}
+
+/// Slider `m` of each lane.
+#[inline(always)]
+fn sliders<Q: Quad>(
+    q: Q,
+    slider: &[f64],
+    offset: &[usize; LANES],
+    contiguous: bool,
+    m: usize,
+) -> Q::V {
+    match slider.get(offset[0]..offset[0] + LANES) {
+        Some(z) if contiguous => q.load(std::array::from_fn(|l| z[l])),
+        _ => q.load(std::array::from_fn(|l| slider[offset[l] + m])),
+    }
 }
 
 /// `v` where `on` holds, else 0.
@@ -899,6 +952,7 @@ impl Model {
                 stick,
                 links,
                 offset,
+                contiguous,
             } = &b.kind
             else {
                 continue;
@@ -912,7 +966,7 @@ impl Model {
             let mut t = [zero; 2];
             for m in 0..*n {
                 u[m] = delta[axes[m]];
-                z[m] = q.load(std::array::from_fn(|l| slider[offset[l] + m]));
+                z[m] = sliders(q, slider, offset, *contiguous, m);
                 t[m] = q.mul(stick, q.sub(u[m], z[m]));
             }
             let size = q.sqrt(q.add(q.mul(t[0], t[0]), q.mul(t[1], t[1])));
@@ -925,8 +979,12 @@ impl Model {
             for m in 0..*n {
                 let moved = q.sub(u[m], q.div(q.mul(t[m], keep), stick));
                 let out = q.store(q.select(saturated, moved, z[m]));
-                for l in 0..b.count {
-                    slider[offset[l] + m] = out[l];
+                if *contiguous {
+                    slider[offset[0]..offset[0] + LANES].copy_from_slice(&out);
+                } else {
+                    for l in 0..b.count {
+                        slider[offset[l] + m] = out[l];
+                    }
                 }
             }
         }
@@ -982,7 +1040,7 @@ impl Model {
             &ws.seen_pos[b.bj],
             ws.relative[b.pair],
         );
-        let mut slider_rates: Option<([usize; LANES], usize, [Lanes; 2])> = None;
+        let mut slider_rates: Option<([usize; LANES], usize, [Lanes; 2], bool)> = None;
         let (force, signal, couple, test): Law<Q> = match &b.kind {
             Kind::Shear {
                 shear,
@@ -1042,14 +1100,16 @@ impl Model {
                 stick,
                 links,
                 offset,
+                contiguous,
             } => {
                 let limit = self.limit(q, friction, normal, links, &ws.signals);
+                let place = (offset, *contiguous);
                 let stick = q.load(*stick);
                 let mut f = [zero; 3];
                 if *n == 1 {
                     // `StickSlip::force` and `slider_rate` on one axis: |t| for √(t² + 0²).
                     let a = axes[0];
-                    let t = trial(q, stick, delta[a], slider, offset, 0);
+                    let t = trial(q, stick, delta[a], slider, place, 0);
                     let size = q.abs(t);
                     let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
                     // The division only where a lane slips.
@@ -1064,14 +1124,14 @@ impl Model {
                         q.or(q.eq(size, zero), q.le(zero, q.mul(t, rate))),
                     );
                     let dz = q.store(q.select(loading, rate, zero));
-                    slider_rates = Some((*offset, 1, [dz, [0.0; LANES]]));
+                    slider_rates = Some((*offset, 1, [dz, [0.0; LANES]], *contiguous));
                     let size = q.abs(f[a]);
                     (f, size, None, Some(size))
                 } else {
                     let rate = rate(q, &ws.seen_vel, b, ai, aj, rotation);
                     let t = [
-                        trial(q, stick, delta[axes[0]], slider, offset, 0),
-                        trial(q, stick, delta[axes[1]], slider, offset, 1),
+                        trial(q, stick, delta[axes[0]], slider, place, 0),
+                        trial(q, stick, delta[axes[1]], slider, place, 1),
                     ];
                     let size = q.sqrt(q.add(q.mul(t[0], t[0]), q.mul(t[1], t[1])));
                     let saturated = q.and(q.lt(limit, size), q.lt(zero, size));
@@ -1087,7 +1147,7 @@ impl Model {
                         );
                         dz[m] = q.store(q.select(loading, rate[a], zero));
                     }
-                    slider_rates = Some((*offset, 2, dz));
+                    slider_rates = Some((*offset, 2, dz, false));
                     let size = q.sqrt(dot3(q, f, f));
                     (f, size, None, Some(size))
                 }
@@ -1116,12 +1176,18 @@ impl Model {
         for (&k, &x) in b.k.iter().zip(&signal) {
             ws.signals[k] = x;
         }
-        if let Some((offset, n, dz)) = slider_rates {
-            for (l, &at) in offset.iter().enumerate() {
-                for (m, dz) in dz.iter().enumerate().take(n) {
-                    ws.slider_rates[at + m] = dz[l];
+        match slider_rates {
+            Some((offset, _, [dz, _], true)) => {
+                ws.slider_rates[offset[0]..offset[0] + LANES].copy_from_slice(&dz);
+            }
+            Some((offset, n, dz, false)) => {
+                for (l, &at) in offset.iter().enumerate() {
+                    for (m, dz) in dz.iter().enumerate().take(n) {
+                        ws.slider_rates[at + m] = dz[l];
+                    }
                 }
             }
+            None => {}
         }
         // An open stop or an unloaded friction element (its value exactly 0) adds nothing; a
         // batch of them, nothing to compute. The lanes that add: used and not idle.
