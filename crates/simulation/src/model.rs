@@ -233,6 +233,8 @@ pub struct Model {
     static_signals: Vec<f64>,
     /// The distinct (body i, body j) pairs that elements join.
     pairs: Vec<(usize, usize)>,
+    /// Per body, (m, m, m, I_x, I_y, I_z) [kg, kg·m²]: the divisors of the forces and moments.
+    divisors: Vec<f64>,
     /// The elements compiled to flat records (see [`Compiled`]), friction elements last; they
     /// are evaluated in the order of [`lanes`].
     compiled: Vec<Compiled>,
@@ -502,7 +504,21 @@ impl Model {
                 )
             })
             .collect();
+        let divisors = bodies
+            .iter()
+            .flat_map(|b| {
+                [
+                    b.mass,
+                    b.mass,
+                    b.mass,
+                    b.inertia[0],
+                    b.inertia[1],
+                    b.inertia[2],
+                ]
+            })
+            .collect();
         Ok(Self {
+            divisors,
             compiled,
             batches,
             singles,
@@ -704,12 +720,13 @@ impl Model {
         let (dpos, drest) = out.split_at_mut(DOF * nb);
         let (dvel, dslider) = drest.split_at_mut(DOF * nb);
         dpos.copy_from_slice(vel);
-        for (b, body) in self.bodies.iter().enumerate() {
-            let f = &ws.forces[b];
-            for a in 0..3 {
-                dvel[DOF * b + a] = f[a] / body.mass;
-                dvel[DOF * b + 3 + a] = f[3 + a] / body.inertia[a];
-            }
+        // F/m and M/I, body by body (one flat division, which the compiler vectorises).
+        for ((d, f), m) in dvel
+            .iter_mut()
+            .zip(ws.forces.as_flattened())
+            .zip(&self.divisors)
+        {
+            *d = f / m;
         }
         // Sliders: still while the stick force is below μN, else following the deflection (as
         // the friction lanes found them).

@@ -529,34 +529,25 @@ fn integrate_with<E>(
         previous = Some(t);
         std::mem::swap(&mut before, &mut now);
         std::mem::swap(&mut before_pos, &mut now_pos);
-        // (Zipped slices, without bounds checks; the same operations as indexed ones.)
-        for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k1) {
-            *x = y + 0.5 * h * k;
-        }
+        rk4(Rk4::Stage(&mut tmp, &y, 0.5 * h, &k1));
         model
             .rates(&stage(t + 0.5 * h), at(t + 0.5 * h), &tmp, &mut k2, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k2);
-        for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k2) {
-            *x = y + 0.5 * h * k;
-        }
+        rk4(Rk4::Stage(&mut tmp, &y, 0.5 * h, &k2));
         model
             .rates(&stage(t + 0.5 * h), at(t + 0.5 * h), &tmp, &mut k3, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k3);
-        for ((x, &y), &k) in tmp.iter_mut().zip(&y).zip(&k3) {
-            *x = y + h * k;
-        }
+        rk4(Rk4::Stage(&mut tmp, &y, h, &k3));
         model
             .rates(&stage(t + h), at(t + h), &tmp, &mut k4, &mut ws)
             .map_err(|e| fix_time(e, t))?;
         frame_acceleration(&mut k4);
-        for ((((y, &k1), &k2), &k3), &k4) in y.iter_mut().zip(&k1).zip(&k2).zip(&k3).zip(&k4) {
-            *y += h / 6.0 * (k1 + 2.0 * (k2 + k3) + k4);
-        }
+        let finite = rk4(Rk4::Step(&mut y, h / 6.0, [&k1, &k2, &k3, &k4]));
         t += h;
         steps += 1;
-        if let Some(i) = y.iter().position(|v| !v.is_finite()) {
+        if !finite && let Some(i) = y.iter().position(|v| !v.is_finite()) {
             let b = (i / DOF) % model.bodies().len().max(1);
             let name = if i < 2 * DOF * model.bodies().len() {
                 model.bodies()[b].name.clone()
@@ -575,6 +566,48 @@ fn integrate_with<E>(
         },
         y,
     ))
+}
+
+/// RK4's sums over the state (zipped slices, without bounds checks; the same operations as
+/// indexed ones).
+enum Rk4<'a> {
+    /// A stage's input x = y + c·k.
+    Stage(&'a mut [f64], &'a [f64], f64, &'a [f64]),
+    /// The step y += c·((k₁ + 2·(k₂ + k₃)) + k₄), c = h/6.
+    Step(&'a mut [f64], f64, [&'a [f64]; 4]),
+}
+
+impl pulp::NullaryFnOnce for Rk4<'_> {
+    /// Whether every element of the result is finite.
+    type Output = bool;
+    #[inline(always)]
+    fn call(self) -> bool {
+        match self {
+            Self::Stage(out, y, c, k) => {
+                for ((x, &y), &k) in out.iter_mut().zip(y).zip(k) {
+                    *x = y + c * k;
+                }
+                true
+            }
+            Self::Step(y, c, [k1, k2, k3, k4]) => {
+                for ((((y, &k1), &k2), &k3), &k4) in y.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
+                    *y += c * (k1 + 2.0 * (k2 + k3) + k4);
+                }
+                // (A reduction without an early exit, which the compiler vectorises.)
+                y.iter().fold(true, |all, v| all & v.is_finite())
+            }
+        }
+    }
+}
+
+/// [`Rk4`]'s sums, in 256-bit vectors where the machine has AVX2 (element by element, the
+/// same IEEE operations, never a fused multiply–add: the same bits).
+fn rk4(sums: Rk4<'_>) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(v3) = pulp::x86::V3::try_new() {
+        return v3.vectorize(sums);
+    }
+    pulp::NullaryFnOnce::call(sums)
 }
 
 fn lerp_wheel(a: &WheelForces, b: &WheelForces, w: f64) -> WheelForces {
