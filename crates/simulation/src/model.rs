@@ -544,7 +544,8 @@ impl Model {
         &self.elements
     }
 
-    /// Length of the state vector: positions and rates of every body, then the sliders.
+    /// Length of the state vector: positions and rates of every body, then the sliders (in the
+    /// order of the friction batches, `model::lanes`).
     pub fn state_len(&self) -> usize {
         2 * DOF * self.bodies.len() + self.sliders
     }

@@ -16,7 +16,8 @@
 //! is: rotational springs and anchors in element order, then the batches, the groups of one kind
 //! and body pair in order of their first element, the friction elements' after all the others'
 //! (their loads read the others' signals). Unused lanes of a group's last batch repeat its
-//! first element. Frames do not pitch against each other, so the relative rotation is
+//! first element. The sliders are laid out in the friction batches' order, lane by lane, so a
+//! full 1-D batch's four are consecutive states, loaded and stored as one vector. Frames do not pitch against each other, so the relative rotation is
 //! ρ = (ρ_x, 0, ρ_z) and its cross products skip the zero; where ρ = 0 (the two frames on
 //! tangent or constant curve without a cant ramp between them) its terms are skipped.
 
