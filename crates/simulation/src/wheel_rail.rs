@@ -527,30 +527,25 @@ impl WheelRailTable {
     }
 
     /// Patch `p` at `at` from [`WheelRailTable::locate`], linearly interpolated between its
-    /// rows.
+    /// rows ([`WheelRailTable::head`], [`WheelRailTable::rest`] and the contact angle).
     #[inline]
     pub fn row(&self, at: (usize, f64), p: usize) -> PatchRow {
-        match self.blend(at, p) {
-            Blend::Kept(row, gap) => PatchRow { gap, ..*row },
-            Blend::Between(a, b, t) => {
-                let lerp = |a: f64, b: f64| a + t * (b - a);
-                PatchRow {
-                    gap: lerp(a.gap, b.gap),
-                    angle: lerp(a.angle, b.angle),
-                    trig: (lerp(a.trig.0, b.trig.0), lerp(a.trig.1, b.trig.1)),
-                    radius: lerp(a.radius, b.radius),
-                    eta: lerp(a.eta, b.eta),
-                    stiffness: lerp(a.stiffness, b.stiffness),
-                    size: lerp(a.size, b.size),
-                    semi_axes: (
-                        lerp(a.semi_axes.0, b.semi_axes.0),
-                        lerp(a.semi_axes.1, b.semi_axes.1),
-                    ),
-                    coefficients: std::array::from_fn(|k| {
-                        lerp(a.coefficients[k], b.coefficients[k])
-                    }),
-                }
-            }
+        let (gap, eta, cos) = self.head(at, p);
+        let rest = self.rest(at, p);
+        let angle = match self.blend(at, p) {
+            Blend::Kept(row, _) => row.angle,
+            Blend::Between(a, b, t) => a.angle + t * (b.angle - a.angle),
+        };
+        PatchRow {
+            gap,
+            angle,
+            trig: (rest.sin, cos),
+            radius: rest.radius,
+            eta,
+            stiffness: rest.stiffness,
+            size: rest.size,
+            semi_axes: rest.semi_axes,
+            coefficients: rest.coefficients,
         }
     }
 
