@@ -171,7 +171,7 @@ impl Model {
                 speed,
                 buffers: &mut ws.contact,
             });
-            self.add_patches(pos, vel, statics, speed, ws);
+            self.add_patches(vel, statics, speed, ws);
             return Ok(());
         }
         let ContactBuffers { queued, done, .. } = &mut ws.contact;
@@ -182,7 +182,7 @@ impl Model {
             statics,
             speed,
         );
-        self.add_patches(pos, vel, statics, speed, ws);
+        self.add_patches(vel, statics, speed, ws);
         Ok(())
     }
 
@@ -523,9 +523,7 @@ impl Model {
     }
 
     /// Pass 3 (module docs).
-    fn add_patches(&self, pos: &[f64], vel: &[f64], statics: bool, v: f64, ws: &mut Workspace) {
-        let _ = pos;
-        let r0 = self.contact.radius;
+    fn add_patches(&self, vel: &[f64], statics: bool, v: f64, ws: &mut Workspace) {
         for (w, &b) in self.wheelsets.iter().enumerate() {
             let mut total = [0.0; DOF];
             let mut spin_torque = 0.0;
@@ -554,27 +552,42 @@ impl Model {
                 }
                 ws.wheels[w][wheel] = forces;
             }
+            let dq = &vel[DOF * b..DOF * (b + 1)];
+            self.add_wheelset(w, b, (total, spin_torque), dq, statics, v, ws);
+        }
+    }
+
+    /// Adds wheelset `w`'s (body `b`'s) contact totals to its forces: the patches' forces and
+    /// moments `total`, its spin slot taking the creep torques `spin_torque` and the braking
+    /// torque (the reaction on the brake body), and the gyroscopic couples of the spinning
+    /// wheelset at rates `dq` (none in `statics` or at rest).
+    #[allow(clippy::too_many_arguments)]
+    fn add_wheelset(
+        &self,
+        w: usize,
+        b: usize,
+        (total, spin_torque): ([f64; DOF], f64),
+        dq: &[f64],
+        statics: bool,
+        v: f64,
+        ws: &mut Workspace,
+    ) {
+        let fw = &mut ws.forces[b];
+        for a in 0..DOF {
+            fw[a] += total[a];
+        }
+        fw[4] = fw[4] - total[4] + spin_torque;
+        if !statics && v > 0.0 {
+            fw[4] -= self.braking_torque;
+            if let Some(r) = self.brake_reaction[w] {
+                ws.forces[r][4] += self.braking_torque;
+            }
+            let omega = v / self.contact.radius;
+            let iy = self.bodies[b].inertia[1];
+            let curvature = ws.frames[b].curvature;
             let fw = &mut ws.forces[b];
-            for a in 0..DOF {
-                fw[a] += total[a];
-            }
-            // The spin slot: creep torques and the braking torque; its reaction on the brake
-            // body.
-            fw[4] = fw[4] - total[4] + spin_torque;
-            if !statics && v > 0.0 {
-                fw[4] -= self.braking_torque;
-                if let Some(r) = self.brake_reaction[w] {
-                    ws.forces[r][4] += self.braking_torque;
-                }
-                // Gyroscopic couples of the spinning wheelset.
-                let dq = &vel[DOF * b..DOF * (b + 1)];
-                let omega = v / r0;
-                let iy = self.bodies[b].inertia[1];
-                let curvature = ws.frames[b].curvature;
-                let fw = &mut ws.forces[b];
-                fw[3] += iy * omega * (dq[5] + v * curvature);
-                fw[5] -= iy * omega * dq[3];
-            }
+            fw[3] += iy * omega * (dq[5] + v * curvature);
+            fw[5] -= iy * omega * dq[3];
         }
     }
 }
@@ -664,22 +677,7 @@ mod tests {
             }
             ws.wheels[w][usize::from(side < 0.0)] = wheel;
         }
-        let fw = &mut ws.forces[b];
-        for a in 0..DOF {
-            fw[a] += total[a];
-        }
-        fw[4] = fw[4] - total[4] + spin_torque;
-        if !statics && v > 0.0 {
-            fw[4] -= model.braking_torque;
-            if let Some(r) = model.brake_reaction[w] {
-                ws.forces[r][4] += model.braking_torque;
-            }
-            let omega = v / r0;
-            let iy = body.inertia[1];
-            let fw = &mut ws.forces[b];
-            fw[3] += iy * omega * (dq[5] + v * frame.curvature);
-            fw[5] -= iy * omega * dq[3];
-        }
+        model.add_wheelset(w, b, (total, spin_torque), dq, statics, v, ws);
         Some(())
     }
 
@@ -783,7 +781,7 @@ mod tests {
             }
             let ContactBuffers { queued, done, .. } = &mut portable.contact;
             model.patches(Portable, &queued[..groups], &mut done[..groups], statics, 25.0);
-            model.add_patches(pos, vel, statics, 25.0, &mut portable);
+            model.add_patches(vel, statics, 25.0, &mut portable);
             let bits = |f: &[[f64; DOF]]| f.concat().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             let wheels = |w: &[[WheelForces; 2]]| w.iter().flatten()
                 .flat_map(|f| [f.y, f.q, f.normal[0], f.normal[1], f.normal[2]])
