@@ -1299,6 +1299,30 @@ fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 mod tests {
     use super::*;
 
+    /// Static signals of the wrong length are refused, naming the count; the right length is
+    /// kept element by element.
+    #[test]
+    fn static_signals_of_the_wrong_length_are_refused() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fixtures/wagons/shimms-y21.toml");
+        let mut v = crate::file::read(&path, &crate::file::VehicleOptions::default()).unwrap();
+        let n = v.model.elements().len();
+        match v.model.set_static_signals(&vec![1.0; n - 1]) {
+            Err(SimulationError::Invalid { name, value, .. }) => {
+                assert_eq!(name, "number of static signals");
+                #[allow(clippy::cast_precision_loss)]
+                let expected = (n - 1) as f64;
+                assert!((value - expected).abs() < 0.5);
+            }
+            other => panic!("expected Invalid, got {other:?}"),
+        }
+        let signals: Vec<f64> = (0..n)
+            .map(|k| f64::from(u32::try_from(k).unwrap()))
+            .collect();
+        v.model.set_static_signals(&signals).unwrap();
+        assert_eq!(v.model.static_signals(), &signals[..]);
+    }
+
     /// A friction element driven through u = A·sin(2πt): it sticks below μN (F = k_s·u from
     /// rest), slips at μN, and its steady loop encloses 4·μN·(A − μN/k_s), the Coulomb loop less
     /// the stick travel. 200 000 steps per cycle: the loop area within 1e-4.
