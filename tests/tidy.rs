@@ -1,8 +1,9 @@
 //! The workspace's conventions, checked so that `cargo test` alone guards them.
 //!
 //! - The dependency direction: the physics crates `contact`, `scaling`, `doe-rsm`, `criteria`,
-//!   `track` are leaves; `vehicle` may use `contact`; every crate may use `io`, the one CSV reading path
-//!   (no physics, no raildyn dependency of its own); the facade `raildyn` re-exports the
+//!   `track` are leaves; `vehicle` may use `contact`; every crate may use `io`, the one CSV reading path,
+//!   and `simd`, the instruction set of our vector kernels (no physics, no raildyn dependency of
+//!   their own); the facade `raildyn` re-exports the
 //!   physics crates and `io`; `validation` (the paper cases) and `cli` (the command line) use
 //!   the physics crates or the facade; `xtask` and `tests` use the facade and `validation`;
 //!   nothing depends on `cli`.
@@ -29,17 +30,20 @@ const PHYSICS: &[&str] = &[
     "raildyn-study",
 ];
 
-/// The foundation crate every package may depend on: CSV tables and number formatting.
-const FOUNDATION: &str = "raildyn-io";
+/// The foundation crates every package may depend on: CSV tables and number formatting
+/// (`raildyn-io`); the instruction set of our vector kernels (`raildyn-simd`). Neither has a
+/// raildyn dependency of its own.
+const FOUNDATIONS: &[&str] = &["raildyn-io", "raildyn-simd"];
 
 /// The packages that compose the physics crates: they may depend on any of them, or on the
 /// facade.
 const COMPOSERS: &[&str] = &["raildyn-validation", "raildyn-cli"];
 
-/// Our packages and the raildyn packages each may depend on, besides [`FOUNDATION`] (and, for
+/// Our packages and the raildyn packages each may depend on, besides [`FOUNDATIONS`] (and, for
 /// [`COMPOSERS`], the physics crates and the facade).
 const ALLOWED: &[(&str, &[&str])] = &[
     ("raildyn-io", &[]),
+    ("raildyn-simd", &[]),
     ("raildyn-contact", &[]),
     ("raildyn-scaling", &[]),
     ("raildyn-doe-rsm", &[]),
@@ -72,6 +76,7 @@ const MEMBERS: &[(&str, &str)] = &[
     ("crates/io", "raildyn-io"),
     ("crates/raildyn", "raildyn"),
     ("crates/scaling", "raildyn-scaling"),
+    ("crates/simd", "raildyn-simd"),
     ("crates/simulation", "raildyn-simulation"),
     ("crates/study", "raildyn-study"),
     ("crates/track", "raildyn-track"),
@@ -152,7 +157,11 @@ fn dependency_edges_are_the_allowed_ones() {
                 let ours = dep == "raildyn" || dep.starts_with("raildyn-");
                 let composed = COMPOSERS.contains(&name.as_str())
                     && (dep == "raildyn" || PHYSICS.contains(&dep.as_str()));
-                if ours && dep != FOUNDATION && !composed && !allowed.contains(&dep.as_str()) {
+                if ours
+                    && !FOUNDATIONS.contains(&dep.as_str())
+                    && !composed
+                    && !allowed.contains(&dep.as_str())
+                {
                     violations.push(format!("{} ({}): {section} {dep}", name, dir.display()));
                 }
             }
@@ -163,6 +172,35 @@ fn dependency_edges_are_the_allowed_ones() {
         "forbidden edges:\n{}",
         violations.join("\n")
     );
+}
+
+/// pulp's AVX-512 level (`x86-v4`) stays off: in pulp 0.22.3 its `first_true_m64s` returns the
+/// wrong lane, and faer's full-pivoting LU, which picks its pivot with it, then divides by a zero
+/// on an AVX-512 processor (issue 26; the root `Cargo.toml` gives the evidence). Features are
+/// unified, so one crate's `x86-v4` would turn it on for faer too.
+#[test]
+fn pulp_avx512_stays_off() {
+    let root = manifest(&workspace_root());
+    for (dir, m) in std::iter::once((workspace_root(), root)).chain(members()) {
+        let tables = m
+            .get("workspace")
+            .and_then(|w| w.get("dependencies"))
+            .and_then(toml::Value::as_table)
+            .into_iter()
+            .chain(dependency_tables(&m).into_iter().map(|(_, t)| t));
+        for deps in tables {
+            let features = deps
+                .get("pulp")
+                .and_then(|p| p.get("features"))
+                .and_then(toml::Value::as_array)
+                .map_or(&[][..], Vec::as_slice);
+            assert!(
+                !features.iter().any(|f| f.as_str() == Some("x86-v4")),
+                "{}: pulp's x86-v4 is on",
+                dir.display()
+            );
+        }
+    }
 }
 
 #[test]

@@ -49,6 +49,11 @@ fn workspace_root() -> PathBuf {
 fn main() -> ExitCode {
     // Usage errors exit with 2, `--help` with 0 (clap's convention).
     let cli = Cli::parse();
+    // A bad RAILDYN_SIMD is refused before any work (raildyn-simd).
+    if let Err(e) = raildyn::simd::check() {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
     let result = match &cli.task {
         Task::Validate(options) => validate(options),
         Task::Bench(options) => {

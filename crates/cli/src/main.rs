@@ -3,6 +3,7 @@
 //! Physics never lives here; see the library crates. Non-SI units would be converted here, once.
 
 mod cmd;
+mod finite;
 mod plot;
 
 use clap::{Parser, Subcommand};
@@ -56,28 +57,95 @@ enum Command {
     Study(cmd::study::StudyArgs),
 }
 
+const NULLABLE_SCALE: &[&str] = &["quantity"];
+const NULLABLE_STABILITY: &[&str] = &[
+    "critical_speed",
+    "frequency_hz",
+    "mode",
+    "omega",
+    "stable_up_to",
+    "crossings",
+    "termination",
+    "model_critical_speed_times_velocity_factor",
+    "model_omega_over_time_factor",
+];
+const NULLABLE_CALIBRATE: &[&str] = &["at_bound", "lower", "upper", "condition_number"];
+const NULLABLE_CURVING: &[&str] = &[];
+const NULLABLE_BIFURCATION: &[&str] = &[
+    "flange_contact_mm",
+    "critical_speed",
+    "omega",
+    "stable",
+    "lowest_limit_cycle",
+];
+const NULLABLE_HERTZ: &[&str] = &[];
+const NULLABLE_KALKER: &[&str] = &[];
+const NULLABLE_CONICITY: &[&str] = &["flange_contact_mm"];
+const NULLABLE_NADAL: &[&str] = &[];
+const NULLABLE_DOE: &[&str] = &["alpha", "categorical", "level", "natural"];
+const NULLABLE_RSM: &[&str] = &["optimum", "press", "pred_r_squared"];
+const NULLABLE_CRITERIA: &[&str] = &[
+    "delta_q_limit",
+    "f0_hz",
+    "first_exceedance_m",
+    "limit",
+    "limit_source",
+    "margin",
+    "overlap",
+    "passed",
+    "peak_bin_hz",
+    "search_band_hz",
+    "section_m",
+    "segment_s",
+];
+const NULLABLE_FILTER: &[&str] = &[];
+const NULLABLE_SPECTRUM: &[&str] = &["band_hz"];
+const NULLABLE_TRACK: &[&str] = &[];
+const NULLABLE_SIMULATE: &[&str] = &[];
+const NULLABLE_HUNTING: &[&str] = &[
+    "critical_speed",
+    "critical_speed_kmh",
+    "bracket",
+    "linear_critical_speed",
+    "linear_frequency_hz",
+    "stopped",
+];
+const NULLABLE_STUDY: &[&str] = &["error", "level", "simulated", "relative_difference"];
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let outcome = match cli.command {
-        Command::Scale(args) => cmd::scale::run(&args),
-        Command::Stability(args) => cmd::stability::run(&args),
-        Command::Calibrate(args) => cmd::calibrate::run(&args),
-        Command::Curving(args) => cmd::curving::run(&args),
-        Command::Bifurcation(args) => cmd::bifurcation::run(&args),
-        Command::Hertz(args) => cmd::hertz::run(&args),
-        Command::Kalker(args) => cmd::kalker::run(&args),
-        Command::Conicity(args) => cmd::conicity::run(&args),
-        Command::Nadal(args) => cmd::nadal::run(&args),
-        Command::Doe(args) => cmd::doe::run(&args),
-        Command::Rsm(args) => cmd::rsm::run(&args),
-        Command::Criteria(args) => cmd::criteria::run(&args),
-        Command::Filter(args) => cmd::filter::run(&args),
-        Command::Spectrum(args) => cmd::spectrum::run(&args),
-        Command::Track(args) => cmd::track::run(&args),
-        Command::Simulate(args) => cmd::simulate::run(&args),
-        Command::Hunting(args) => cmd::hunting::run(&args),
-        Command::Study(args) => cmd::study::run(&args),
+    // A bad RAILDYN_SIMD is refused before any work (raildyn-simd).
+    if let Err(e) = raildyn::simd::check() {
+        eprintln!("error: {e}");
+        return ExitCode::FAILURE;
+    }
+    // Each command with the JSON keys it documents as nullable (finite.rs): an absent result
+    // (no critical speed in the range, a section without flange contact…) or an infinite
+    // bound. Any other null, and any NaN or inf in a text report, fails the command.
+    let (outcome, nullable): (anyhow::Result<String>, &[&str]) = match cli.command {
+        Command::Scale(args) => (cmd::scale::run(&args), NULLABLE_SCALE),
+        Command::Stability(args) => (cmd::stability::run(&args), NULLABLE_STABILITY),
+        Command::Calibrate(args) => (cmd::calibrate::run(&args), NULLABLE_CALIBRATE),
+        Command::Curving(args) => (cmd::curving::run(&args), NULLABLE_CURVING),
+        Command::Bifurcation(args) => (cmd::bifurcation::run(&args), NULLABLE_BIFURCATION),
+        Command::Hertz(args) => (cmd::hertz::run(&args), NULLABLE_HERTZ),
+        Command::Kalker(args) => (cmd::kalker::run(&args), NULLABLE_KALKER),
+        Command::Conicity(args) => (cmd::conicity::run(&args), NULLABLE_CONICITY),
+        Command::Nadal(args) => (cmd::nadal::run(&args), NULLABLE_NADAL),
+        Command::Doe(args) => (cmd::doe::run(&args), NULLABLE_DOE),
+        Command::Rsm(args) => (cmd::rsm::run(&args), NULLABLE_RSM),
+        Command::Criteria(args) => (cmd::criteria::run(&args), NULLABLE_CRITERIA),
+        Command::Filter(args) => (cmd::filter::run(&args), NULLABLE_FILTER),
+        Command::Spectrum(args) => (cmd::spectrum::run(&args), NULLABLE_SPECTRUM),
+        Command::Track(args) => (cmd::track::run(&args), NULLABLE_TRACK),
+        Command::Simulate(args) => (cmd::simulate::run(&args), NULLABLE_SIMULATE),
+        Command::Hunting(args) => (cmd::hunting::run(&args), NULLABLE_HUNTING),
+        Command::Study(args) => (cmd::study::run(&args), NULLABLE_STUDY),
     };
+    let outcome = outcome.and_then(|text| {
+        finite::check(&text, nullable)?;
+        Ok(text)
+    });
     match outcome {
         Ok(text) => {
             print!("{text}");

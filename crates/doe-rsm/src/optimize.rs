@@ -566,8 +566,13 @@ fn cholesky(m: &[f64], k: usize) -> Option<Vec<f64>> {
     Some(l)
 }
 
-/// Gaussian elimination with partial pivoting; `None` if singular (relative pivot ≤ [`SINGULAR_PIVOT`]).
+/// Gaussian elimination with partial pivoting; `None` if singular (relative pivot ≤
+/// [`SINGULAR_PIVOT`]) or if an entry or the solution is NaN or infinite.
 fn solve_dense(mut a: Vec<f64>, mut b: Vec<f64>, m: usize) -> Option<Vec<f64>> {
+    // A NaN or infinite entry makes no pivot test meaningful (the max fold would skip a NaN).
+    if a.iter().chain(&b).any(|v| !v.is_finite()) {
+        return None;
+    }
     let scale = a.iter().fold(0.0_f64, |s, v| s.max(v.abs()));
     if scale == 0.0 {
         return None;
@@ -596,7 +601,7 @@ fn solve_dense(mut a: Vec<f64>, mut b: Vec<f64>, m: usize) -> Option<Vec<f64>> {
         let s: f64 = (r + 1..m).map(|j| a[r * m + j] * x[j]).sum();
         x[r] = (b[r] - s) / a[r * m + r];
     }
-    Some(x)
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// Eigen-decomposition of a symmetric k×k matrix by cyclic Jacobi rotations (Golub & Van Loan,
@@ -664,6 +669,28 @@ mod tests {
 
     /// Exact and interior-point optima agree to this (the barrier's final gap is 1e-10).
     const CROSS_CHECK: f64 = 1e-7;
+
+    #[test]
+    fn the_dense_solve_reports_a_nan_rather_than_solving_past_it() {
+        let x = solve_dense(vec![2.0, 1.0, 1.0, 3.0], vec![3.0, 5.0], 2).expect("regular");
+        assert!(
+            (x[0] - 0.8).abs() < 1e-15 && (x[1] - 1.4).abs() < 1e-15,
+            "{x:?}"
+        );
+        // The NaN sits off the pivot column: a max fold over |a| skips it, the pivots pass.
+        assert_eq!(
+            solve_dense(vec![2.0, f64::NAN, 1.0, 3.0], vec![3.0, 5.0], 2),
+            None
+        );
+        assert_eq!(
+            solve_dense(vec![2.0, 1.0, 1.0, 3.0], vec![f64::NAN, 5.0], 2),
+            None
+        );
+        assert_eq!(
+            solve_dense(vec![1.0, 2.0, 2.0, 4.0], vec![1.0, 1.0], 2),
+            None
+        );
+    }
 
     fn random_surface(k: usize, seed: u64, concave: bool) -> QuadraticSurface {
         let mut r = SplitMix64::new(seed);

@@ -15,6 +15,7 @@
 //! | [`simulation`] | `raildyn-simulation` | the time-domain wagon–track simulator: every wheel's Y and Q |
 //! | [`study`] | `raildyn-study` | the derailment study end to end: study file, plan, resumable runs (local or a Slurm array), surfaces and optima |
 //! | [`io`] | `raildyn-io` | the one CSV reading path (numeric tables) and the number format of printed tables |
+//! | [`simd`] | `raildyn-simd` | the instruction set of raildyn's own vector kernels, and the `RAILDYN_SIMD` switch |
 //!
 //! # Example
 //! ```
@@ -36,6 +37,7 @@ pub use raildyn_criteria as criteria;
 pub use raildyn_doe_rsm as doe_rsm;
 pub use raildyn_io as io;
 pub use raildyn_scaling as scaling;
+pub use raildyn_simd as simd;
 pub use raildyn_simulation as simulation;
 pub use raildyn_study as study;
 pub use raildyn_track as track;

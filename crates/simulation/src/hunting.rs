@@ -439,6 +439,16 @@ pub fn linear_margin(
         expected: "a convergent eigensolver",
         value: speed,
     })?;
+    if values
+        .iter()
+        .any(|z| !(z.re.is_finite() && z.im.is_finite()))
+    {
+        return Err(SimulationError::Invalid {
+            name: "linearisation eigenvalues at V [m/s]",
+            expected: "finite eigenvalues (a NaN or infinite entry of the Jacobian?)",
+            value: speed,
+        });
+    }
     Ok(values
         .iter()
         .filter(|z| z.im > OSCILLATORY * z.norm() && z.im > SLOWEST)

@@ -128,10 +128,23 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
             })
             .collect())
     };
-    let largest = |r: &[f64]| r.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    // The largest |residual|, NaN if any is NaN (a NaN force must not read as converged).
+    let largest = |r: &[f64]| {
+        r.iter()
+            .map(|v| v.abs())
+            .fold(0.0_f64, |m, v| if v > m || v.is_nan() { v } else { m })
+    };
     let mut r = residual_of(&state, &mut ws)?;
     let mut iterations = 0;
-    while largest(&r) > STATIC_TOLERANCE {
+    // A NaN residual enters the loop and is reported there.
+    while largest(&r).is_nan() || largest(&r) > STATIC_TOLERANCE {
+        if !largest(&r).is_finite() {
+            return Err(SimulationError::Statics {
+                what: "a force or moment of the residual is not finite",
+                iterations,
+                residual: largest(&r),
+            });
+        }
         if iterations == MAX_ITERATIONS {
             return Err(SimulationError::Statics {
                 what: "no convergence",
@@ -157,7 +170,7 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
         let mut step: Vec<f64> = r.iter().map(|v| -v).collect();
         if !solve(&mut jacobian, &mut step, n) {
             return Err(SimulationError::Statics {
-                what: "singular Jacobian (a body without vertical or lateral support?)",
+                what: "singular or non-finite Jacobian (a body without vertical or lateral support?)",
                 iterations,
                 residual: largest(&r),
             });
@@ -203,8 +216,12 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
 }
 
 /// Gaussian elimination with partial pivoting of the n×n row-major `a` against `b` (solution in
-/// `b`); `false` if singular.
+/// `b`); `false` if singular, or if an entry or the solution is NaN or infinite.
 fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+    // A NaN or infinite entry makes no pivot test meaningful (a max fold would skip a NaN).
+    if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
+        return false;
+    }
     let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     for col in 0..n {
         let pivot = (col..n)
@@ -237,7 +254,7 @@ fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
         }
         b[col] = v / a[col * n + col];
     }
-    true
+    b.iter().all(|v| v.is_finite())
 }
 
 /// Spacing of the irregularities a run is given [m] (a 0.5 ms step at 100 km/h travels 14 mm;
@@ -604,7 +621,7 @@ impl pulp::NullaryFnOnce for Rk4<'_> {
 /// same IEEE operations, never a fused multiply–add: the same bits).
 fn rk4(sums: Rk4<'_>) -> bool {
     #[cfg(target_arch = "x86_64")]
-    if let Some(v3) = pulp::x86::V3::try_new() {
+    if let Some(v3) = raildyn_simd::v3() {
         return v3.vectorize(sums);
     }
     pulp::NullaryFnOnce::call(sums)
@@ -637,3 +654,27 @@ impl<E: std::fmt::Display> std::fmt::Display for RunError<E> {
 }
 
 impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for RunError<E> {}
+
+#[cfg(test)]
+mod tests {
+    use super::solve;
+
+    #[test]
+    fn the_static_solve_reports_a_nan_or_a_singular_matrix() {
+        let mut a = vec![2.0, 1.0, 1.0, 3.0];
+        let mut b = vec![3.0, 5.0];
+        assert!(solve(&mut a, &mut b, 2));
+        // x = (0.8, 1.4), to rounding.
+        assert!(
+            (b[0] - 0.8).abs() < 1e-15 && (b[1] - 1.4).abs() < 1e-15,
+            "{b:?}"
+        );
+        for (i, bad) in [(1, f64::NAN), (3, f64::INFINITY)] {
+            let mut a = vec![2.0, 1.0, 1.0, 3.0];
+            a[i] = bad;
+            assert!(!solve(&mut a, &mut [3.0, 5.0], 2), "a[{i}] = {bad}");
+        }
+        assert!(!solve(&mut [2.0, 1.0, 1.0, 3.0], &mut [f64::NAN, 5.0], 2));
+        assert!(!solve(&mut [1.0, 2.0, 2.0, 4.0], &mut [1.0, 1.0], 2));
+    }
+}

@@ -35,8 +35,8 @@
 //! # Speed and reproducibility
 //! The filtered noise runs the four components as the four lanes of one vector: per sample one
 //! xoshiro256+ step of the four streams (shifts and exclusive ors only), the ziggurat's rectangle test, then the chain of
-//! sections — in 256-bit AVX2 vectors where the machine has them (chosen at run time with
-//! `pulp`), in four scalars otherwise. Both do the same integer operations and the same
+//! sections — in 256-bit AVX2 vectors where the machine has them (chosen at run time by
+//! `raildyn-simd`; `RAILDYN_SIMD=scalar` forces the scalars), in four scalars otherwise. Both do the same integer operations and the same
 //! IEEE-754 multiplications and additions in the same order, never a fused multiply–add
 //! (tested: both give the bits of one component at a time, one deviate after another). What
 //! can differ between machines is the platform's `libm`: `exp` and `tan` in the coefficients
@@ -1278,7 +1278,7 @@ impl Plan {
     /// for AVX2 inside [`pulp::x86::V3::vectorize`] where it is available.
     fn run_widest(&self, n: usize, out: [&mut Vec<f64>; 4]) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(v3) = pulp::x86::V3::try_new() {
+        if let Some(v3) = raildyn_simd::v3() {
             v3.vectorize(|| self.run(v3, n, out));
             return;
         }

@@ -343,7 +343,8 @@ pub struct BoundaryPoint {
 ///
 /// # Errors
 /// [`VehicleError::InvalidSpeed`] when an iterate leaves V > 0; [`VehicleError::EigenFailure`]
-/// when the start cannot be computed.
+/// when the start cannot be computed; [`VehicleError::NotFinite`] when a residual or a step is
+/// NaN or infinite.
 pub fn boundary_newton(model: &Assembled, speed: f64) -> Result<BoundaryPoint> {
     use faer::Mat;
     use faer::prelude::Solve;
@@ -404,7 +405,18 @@ pub fn boundary_newton(model: &Assembled, speed: f64) -> Result<BoundaryPoint> {
         }
         f[2 * n2] = cr - 1.0;
         f[2 * n2 + 1] = ci;
-        residual = f.iter().fold(0.0_f64, |m, x| m.max(x.abs())) / norm_s;
+        // NaN-propagating: a NaN entry of F must not read as a small residual.
+        residual = f
+            .iter()
+            .map(|x| x.abs())
+            .fold(0.0_f64, |m, x| if x > m || x.is_nan() { x } else { m })
+            / norm_s;
+        if !residual.is_finite() {
+            return Err(VehicleError::NotFinite {
+                what: format!("stability boundary (Newton): residual after {iterations} steps"),
+                value: residual,
+            });
+        }
         if residual < 1e-12 {
             return Ok(BoundaryPoint {
                 speed,
@@ -442,6 +454,12 @@ pub fn boundary_newton(model: &Assembled, speed: f64) -> Result<BoundaryPoint> {
         }
         let rhs = Mat::from_fn(size, 1, |i, _| -f[i]);
         let dx = jac.partial_piv_lu().solve(&rhs);
+        if let Some(i) = (0..size).find(|&i| !dx[(i, 0)].is_finite()) {
+            return Err(VehicleError::NotFinite {
+                what: format!("stability boundary (Newton): step {iterations}, unknown {i}"),
+                value: dx[(i, 0)],
+            });
+        }
         for i in 0..n2 {
             v[i].0 += dx[(i, 0)];
             v[i].1 += dx[(n2 + i, 0)];

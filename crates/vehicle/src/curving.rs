@@ -199,50 +199,7 @@ pub fn steady_curving(model: &LinearModel, roles: &[Role], curve: &Curve) -> Res
         b_creep[(i, j)] / curve.speed + d[(i, j)] + fd[(i, j)]
     });
 
-    // Free motions: the right null space of K.
-    let svd = k
-        .svd()
-        .map_err(|_| VehicleError::InvalidModel("steady curving: SVD of C + E failed".into()))?;
-    let sigma = svd.S().column_vector();
-    let largest = (0..n).map(|i| sigma[i]).fold(0.0, f64::max);
-    let v = svd.V();
-    let free: Vec<usize> = (0..n)
-        .filter(|&i| sigma[i] <= NULL_SPACE * largest)
-        .collect();
-    let nf = free.len();
-    let null = Mat::from_fn(n, nf, |i, j| v[(i, free[j])]);
-    let mn = &m * &null;
-    let size = n + nf;
-    let bordered = Mat::from_fn(size, size, |i, j| match (i < n, j < n) {
-        (true, true) => k[(i, j)],
-        (true, false) => mn[(i, j - n)],
-        (false, true) => null[(j, i - n)],
-        (false, false) => 0.0,
-    });
-    // Reject a singular system by its singular values: a steady state that the data do not
-    // determine (e.g. independent wheels without a lateral restraint, whose spins absorb every
-    // longitudinal creepage, so that nothing fixes the lateral offset).
-    let bordered_svd = bordered.singular_values().map_err(|_| {
-        VehicleError::InvalidModel("steady curving: SVD of the steady system failed".into())
-    })?;
-    let (hi, lo) = bordered_svd
-        .iter()
-        .fold((0.0_f64, f64::INFINITY), |(h, l), &v| (h.max(v), l.min(v)));
-    if lo.is_nan() || lo <= SINGULAR * hi {
-        return Err(VehicleError::InvalidModel(format!(
-            "steady curving: the steady state is not determined (condition number {:.1e}): a \
-             motion that nothing resists or damps in a steady curve, e.g. independently rotating \
-             wheels without a lateral restraint or a controller (the linear model has no \
-             gravitational stiffness), or a body without lateral stiffness and zero conicity",
-            hi / lo
-        )));
-    }
-    let b = Mat::from_fn(size, 1, |i, _| if i < n { rhs[i] } else { 0.0 });
-    let x = bordered.full_piv_lu().solve(&b);
-    let q: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
-    let rates: Vec<f64> = (0..n)
-        .map(|i| (0..nf).map(|j| null[(i, j)] * x[(n + j, 0)]).sum())
-        .collect();
+    let (q, rates) = solve_steady(&k, &m, &rhs)?;
 
     let wheelsets = model
         .wheelsets()
@@ -285,4 +242,187 @@ pub fn steady_curving(model: &LinearModel, roles: &[Role], curve: &Curve) -> Res
         rates,
         unbalanced_acceleration: a_y,
     })
+}
+
+/// The first entry of `values` that is NaN or infinite, with its index.
+fn first_non_finite(values: impl IntoIterator<Item = f64>) -> Option<(usize, f64)> {
+    values.into_iter().enumerate().find(|(_, v)| !v.is_finite())
+}
+
+/// The largest accepted backward error of the bordered solve: rounding of a backward-stable LU
+/// (≈ n·ε ≈ 4e-15 for n ≈ 20) with a wide margin; a wrong pivot gives O(1).
+const BACKWARD_ERROR: f64 = 1e-10;
+
+/// The steady state of `K·q + M·q̇ = rhs` (module docs): the free motions N of K (its right null
+/// space, by SVD), the bordered system by LU with full pivoting; returns (q, q̇ = N·a).
+///
+/// Every check sees NaN: a non-finite entry of K, M or `rhs`, a non-finite singular value or
+/// solution is [`VehicleError::NotFinite`] (naming it), a backward error above
+/// [`BACKWARD_ERROR`] is [`VehicleError::InaccurateSolve`] (a factorisation that went wrong, as
+/// faer's full-pivoting LU did on AVX-512 through pulp's `x86-v4`: issue 26).
+///
+/// # Errors
+/// As above; [`VehicleError::InvalidModel`] when the system is singular or an SVD fails.
+pub(crate) fn solve_steady(
+    k: &Mat<f64>,
+    m: &Mat<f64>,
+    rhs: &[f64],
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let n = k.nrows();
+    for (name, matrix) in [("C + E", k), ("B/V + D", m)] {
+        let entries = (0..n).flat_map(|i| (0..n).map(move |j| matrix[(i, j)]));
+        if let Some((index, value)) = first_non_finite(entries) {
+            return Err(VehicleError::NotFinite {
+                what: format!("steady curving: {name} at ({}, {})", index / n, index % n),
+                value,
+            });
+        }
+    }
+    if let Some((i, value)) = first_non_finite(rhs.iter().copied()) {
+        return Err(VehicleError::NotFinite {
+            what: format!("steady curving: right-hand side Q[{i}]"),
+            value,
+        });
+    }
+    // Free motions: the right null space of K.
+    let svd = k
+        .svd()
+        .map_err(|_| VehicleError::InvalidModel("steady curving: SVD of C + E failed".into()))?;
+    let sigma: Vec<f64> = (0..n).map(|i| svd.S().column_vector()[i]).collect();
+    if let Some((i, value)) = first_non_finite(sigma.iter().copied()) {
+        return Err(VehicleError::NotFinite {
+            what: format!("steady curving: singular value {i} of C + E"),
+            value,
+        });
+    }
+    let largest = sigma.iter().copied().fold(0.0, f64::max);
+    let v = svd.V();
+    let free: Vec<usize> = (0..n)
+        .filter(|&i| sigma[i] <= NULL_SPACE * largest)
+        .collect();
+    let nf = free.len();
+    let null = Mat::from_fn(n, nf, |i, j| v[(i, free[j])]);
+    let mn = m * &null;
+    let size = n + nf;
+    let bordered = Mat::from_fn(size, size, |i, j| match (i < n, j < n) {
+        (true, true) => k[(i, j)],
+        (true, false) => mn[(i, j - n)],
+        (false, true) => null[(j, i - n)],
+        (false, false) => 0.0,
+    });
+    // Reject a singular system by its singular values: a steady state that the data do not
+    // determine (e.g. independent wheels without a lateral restraint, whose spins absorb every
+    // longitudinal creepage, so that nothing fixes the lateral offset).
+    let bordered_svd = bordered.singular_values().map_err(|_| {
+        VehicleError::InvalidModel("steady curving: SVD of the steady system failed".into())
+    })?;
+    if let Some((i, value)) = first_non_finite(bordered_svd.iter().copied()) {
+        return Err(VehicleError::NotFinite {
+            what: format!("steady curving: singular value {i} of the bordered system"),
+            value,
+        });
+    }
+    let (hi, lo) = bordered_svd
+        .iter()
+        .fold((0.0_f64, f64::INFINITY), |(h, l), &v| (h.max(v), l.min(v)));
+    if lo <= SINGULAR * hi {
+        return Err(VehicleError::InvalidModel(format!(
+            "steady curving: the steady state is not determined (condition number {:.1e}): a \
+             motion that nothing resists or damps in a steady curve, e.g. independently rotating \
+             wheels without a lateral restraint or a controller (the linear model has no \
+             gravitational stiffness), or a body without lateral stiffness and zero conicity",
+            hi / lo
+        )));
+    }
+    let b = Mat::from_fn(size, 1, |i, _| if i < n { rhs[i] } else { 0.0 });
+    let x = bordered.full_piv_lu().solve(&b);
+    if let Some((i, value)) = first_non_finite((0..size).map(|i| x[(i, 0)])) {
+        return Err(VehicleError::NotFinite {
+            what: format!("steady curving: solution [q; a][{i}]"),
+            value,
+        });
+    }
+    // Backward error ‖A·x − b‖∞ / (‖A‖∞·‖x‖∞ + ‖b‖∞), all finite here.
+    let norm_inf = |rows: usize, cols: usize, f: &dyn Fn(usize, usize) -> f64| {
+        (0..rows)
+            .map(|i| (0..cols).map(|j| f(i, j).abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let residual = &bordered * &x - &b;
+    let scale = norm_inf(size, size, &|i, j| bordered[(i, j)])
+        * norm_inf(size, 1, &|i, _| x[(i, 0)])
+        + norm_inf(size, 1, &|i, _| b[(i, 0)]);
+    let misfit = norm_inf(size, 1, &|i, _| residual[(i, 0)]);
+    // (x = b = 0 solves exactly.)
+    let backward_error = if scale == 0.0 { misfit } else { misfit / scale };
+    if backward_error.is_nan() || backward_error > BACKWARD_ERROR {
+        return Err(VehicleError::InaccurateSolve {
+            what: "steady curving: LU of the bordered system",
+            backward_error,
+            tolerance: BACKWARD_ERROR,
+        });
+    }
+    let q: Vec<f64> = (0..n).map(|i| x[(i, 0)]).collect();
+    let rates: Vec<f64> = (0..n)
+        .map(|i| (0..nf).map(|j| null[(i, j)] * x[(n + j, 0)]).sum())
+        .collect();
+    Ok((q, rates))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_in_a_matrix_or_the_load_is_reported_by_name() {
+        let ones = Mat::from_fn(2, 2, |i, j| if i == j { 1.0 } else { 0.0 });
+        let nan = Mat::from_fn(2, 2, |i, j| if (i, j) == (0, 1) { f64::NAN } else { 1.0 });
+        let e = solve_steady(&nan, &ones, &[1.0, 2.0]).unwrap_err();
+        assert!(
+            matches!(&e, VehicleError::NotFinite { what, value }
+                if what == "steady curving: C + E at (0, 1)" && value.is_nan()),
+            "{e}"
+        );
+        let e = solve_steady(&ones, &nan, &[1.0, 2.0]).unwrap_err();
+        assert!(
+            matches!(&e, VehicleError::NotFinite { what, .. } if what.contains("B/V + D at (0, 1)")),
+            "{e}"
+        );
+        let e = solve_steady(&ones, &ones, &[1.0, f64::INFINITY]).unwrap_err();
+        assert!(
+            matches!(&e, VehicleError::NotFinite { what, .. } if what.ends_with("Q[1]")),
+            "{e}"
+        );
+        let (q, rates) = solve_steady(&ones, &ones, &[1.0, 2.0]).unwrap();
+        assert_eq!((q, rates), (vec![1.0, 2.0], vec![0.0, 0.0]));
+    }
+
+    /// The bordered system on which faer's full-pivoting LU pivoted on a zero on an AVX-512
+    /// processor while pulp's `x86-v4` was on (issue 26; `fixtures/vehicles/README.md`).
+    #[test]
+    fn the_bordered_system_that_found_issue_26_solves_to_rounding() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/vehicles/full-pivot-lu-dlr-curving.csv"
+        );
+        let text = std::fs::read_to_string(path).expect("fixture is readable");
+        let rows: Vec<Vec<f64>> = text
+            .lines()
+            .filter(|l| !l.starts_with('#'))
+            .map(|l| l.split(',').map(|v| v.parse().expect("a number")).collect())
+            .collect();
+        let n = rows.len();
+        assert_eq!(n, 19);
+        let a = Mat::from_fn(n, n, |i, j| rows[i][j]);
+        let b = Mat::from_fn(n, 1, |i, _| rows[i][n]);
+        let x = a.full_piv_lu().solve(&b);
+        let reference = a.partial_piv_lu().solve(&b);
+        let r = &a * &x - &b;
+        let misfit = (0..n).map(|i| r[(i, 0)].abs()).fold(0.0, f64::max);
+        assert!(misfit.is_finite() && misfit < 1e-9, "residual {misfit}");
+        for i in 0..n {
+            // The two factorisations agree to rounding (|x| ≤ 1 here).
+            assert!((x[(i, 0)] - reference[(i, 0)]).abs() < 1e-12, "x[{i}]");
+        }
+    }
 }

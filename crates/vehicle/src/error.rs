@@ -179,6 +179,27 @@ pub enum VehicleError {
         reason: &'static str,
     },
 
+    /// A solver's input or result was NaN or infinite: a matrix entry, a singular value, a
+    /// solution (found by the check after the solver, never passed on).
+    #[error("{what} is not finite, got {value}")]
+    NotFinite {
+        /// The quantity and where, e.g. `"steady curving: solution q[3]"`.
+        what: String,
+        /// The value (NaN or ±∞).
+        value: f64,
+    },
+
+    /// A linear solve whose backward error is far above rounding: the factorisation is wrong.
+    #[error("{what}: backward error {backward_error:.1e} of the solve exceeds {tolerance:.0e}")]
+    InaccurateSolve {
+        /// The system solved.
+        what: &'static str,
+        /// ‖A·x − b‖∞ / (‖A‖∞·‖x‖∞ + ‖b‖∞) [-].
+        backward_error: f64,
+        /// The largest accepted [-].
+        tolerance: f64,
+    },
+
     /// A matrix decomposition did not converge.
     #[error("{what} did not converge")]
     Decomposition {

@@ -13,8 +13,8 @@
 //! vector, so the shift search (the first column of (H − σ₁)(H − σ₂) at each candidate row)
 //! divides nothing and the bulge's column is rescaled only when its squares leave the normal
 //! range; the elimination multiplies by the pivot's reciprocal. The whole kernel is compiled
-//! again for AVX2 and for AVX-512 and chosen at run time (`pulp`): the same operations in the
-//! same order, so the same bits, on wider vectors. Eigenvectors, when needed, come from
+//! again for AVX2 and chosen at run time (`raildyn-simd`, `RAILDYN_SIMD`): the same operations
+//! in the same order, so the same bits, on wider vectors. Eigenvectors, when needed, come from
 //! [`inverse_iteration`]. Results are cross-checked against faer's solver in the tests. A root
 //! locus runs these same steps on eight neighbouring speeds at once, in lockstep, one vector
 //! lane per matrix (the crate's private `lanes` module, [`crate::locus`]).
@@ -81,7 +81,7 @@ impl Workspace {
             return true;
         }
         out.resize(n, (0.0, 0.0));
-        pulp::Arch::new().dispatch(Reduce {
+        raildyn_simd::dispatch(Reduce {
             a,
             n,
             workspace: self,
@@ -91,8 +91,8 @@ impl Workspace {
 }
 
 /// The balancing, the reduction to Hessenberg form and the QR iteration of one matrix, compiled
-/// for the best instruction set the processor has (AVX-512 or AVX2 where present, chosen at run
-/// time by `pulp`): the same arithmetic, wider vectors.
+/// for the instruction set `raildyn-simd` selects (AVX2 where the processor has it and
+/// `RAILDYN_SIMD` allows it, scalar otherwise): the same arithmetic, wider vectors.
 struct Reduce<'a> {
     a: &'a mut [f64],
     n: usize,

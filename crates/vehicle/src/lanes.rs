@@ -31,7 +31,8 @@ use crate::hqr;
 use crate::modal::Complex;
 use crate::model::Assembled;
 
-/// Matrices solved together: the eight f64 lanes of an AVX-512 vector (two AVX2 vectors).
+/// Matrices solved together: eight, two AVX2 vectors of four f64 (the width of an AVX-512
+/// vector, which this workspace does not enable: `raildyn-simd`).
 pub(crate) const LANES: usize = 8;
 
 /// Iterations allowed per eigenvalue before a lane gives up (as [`crate::hqr`]).
@@ -106,7 +107,7 @@ impl Batch {
                 v[lane] = x;
             }
         }
-        pulp::Arch::new().dispatch(Lockstep {
+        raildyn_simd::dispatch(Lockstep {
             h: &mut self.h,
             n,
             rows: &mut self.rows,
@@ -164,10 +165,14 @@ impl<'a> SpeedBatches<'a> {
             for (lane, a) in self.matrices.iter_mut().enumerate() {
                 self.model.state_matrix_into(speed(lane), a)?;
             }
-            if !self.lanes.eigenvalues(&self.matrices, &mut self.values) {
+            let finite =
+                |values: &[Complex]| values.iter().all(|l| l.0.is_finite() && l.1.is_finite());
+            if !(self.lanes.eigenvalues(&self.matrices, &mut self.values)
+                && self.values.iter().all(|v| finite(v)))
+            {
                 for (lane, values) in self.values.iter_mut().enumerate() {
                     let a = &mut self.matrices[lane];
-                    if !self.single.eigenvalues(a, values) {
+                    if !(self.single.eigenvalues(a, values) && finite(values)) {
                         return Err(VehicleError::EigenFailure { speed: speed(lane) });
                     }
                 }
@@ -180,7 +185,7 @@ impl<'a> SpeedBatches<'a> {
     }
 }
 
-/// The lockstep QR iteration, compiled for the best instruction set the processor has.
+/// The lockstep QR iteration, compiled for the instruction set `raildyn-simd` selects.
 struct Lockstep<'a> {
     h: &'a mut [V],
     n: usize,

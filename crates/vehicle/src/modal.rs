@@ -168,7 +168,11 @@ impl Eigensolver {
     ) -> Result<()> {
         model.state_matrix_into(speed, &mut self.dense)?;
         debug_assert_eq!(self.dense.len(), self.n * self.n);
-        if self.hqr.eigenvalues(&mut self.dense, out) {
+        // A NaN eigenvalue is a failure, never a value (its real part would fall out of every
+        // max and comparison downstream).
+        if self.hqr.eigenvalues(&mut self.dense, out)
+            && out.iter().all(|l| l.0.is_finite() && l.1.is_finite())
+        {
             Ok(())
         } else {
             Err(VehicleError::EigenFailure { speed })
@@ -202,6 +206,15 @@ impl Eigensolver {
         )
         .map_err(|_| VehicleError::EigenFailure { speed })?;
         let n = self.n;
+        // A NaN eigenvalue or vector entry is a failure, never a value.
+        let finite = (0..n).all(|j| {
+            f.s_re[j].is_finite()
+                && f.s_im[j].is_finite()
+                && (0..n).all(|i| f.u[(i, j)].is_finite())
+        });
+        if !finite {
+            return Err(VehicleError::EigenFailure { speed });
+        }
         let mut out = Vec::with_capacity(n);
         let mut j = 0;
         while j < n {

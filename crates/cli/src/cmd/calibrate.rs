@@ -231,7 +231,11 @@ fn report(name: &str, problem: &CalibrationProblem, c: &Calibration) -> String {
         singular.join(", "),
         id.rank,
         c.parameters.len(),
-        significant(id.condition_number),
+        if id.condition_number == f64::INFINITY {
+            "∞ (σ_min = 0)".to_owned()
+        } else {
+            significant(id.condition_number)
+        },
         if id.unique { "unique" } else { "not unique" }
     );
     for d in &id.null_directions {

@@ -8,6 +8,7 @@ mod contact;
 mod criteria;
 mod criteria_stability;
 mod doe;
+mod finite;
 mod hunting;
 mod mechatronic;
 mod plots;

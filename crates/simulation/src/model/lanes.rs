@@ -3,7 +3,7 @@
 //! The shear springs, bumpstops, friction elements and spring–dampers of a model are grouped at
 //! assembly into [`Batch`]es of up to [`LANES`] elements of one kind (a stop's axis, a friction
 //! element's axes alike within a batch) that join the same two bodies, and each batch is
-//! evaluated side by side in four lanes: 256-bit vectors where the machine has AVX2
+//! evaluated side by side in four lanes: 256-bit vectors where the machine has AVX2 and `RAILDYN_SIMD` allows it (`raildyn-simd`)
 //! ([`pulp::x86::V3`]), four scalars otherwise ([`Portable`]). Each lane performs the IEEE-754
 //! operations of the element formulas (the deflection of [`deflection`], the kinds' laws,
 //! the force and its moment about both centres of gravity) in the same order, never a fused
@@ -928,7 +928,7 @@ impl Model {
     /// displacements `pos`, with the loads and relative frames of the last evaluation in `ws`.
     pub(super) fn project_batches(&self, pos: &[f64], slider: &mut [f64], ws: &Workspace) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(v3) = pulp::x86::V3::try_new() {
+        if let Some(v3) = raildyn_simd::v3() {
             v3.vectorize(Avx2Projection {
                 model: self,
                 v3,
@@ -995,7 +995,7 @@ impl Model {
     /// moments added to `ws.forces`; in `statics`, friction elements carry nothing.
     pub(super) fn batched_forces(&self, slider: &[f64], statics: bool, ws: &mut Workspace) {
         #[cfg(target_arch = "x86_64")]
-        if let Some(v3) = pulp::x86::V3::try_new() {
+        if let Some(v3) = raildyn_simd::v3() {
             v3.vectorize(Avx2 {
                 model: self,
                 v3,

@@ -7,7 +7,7 @@
 //!    ([`WheelRailTable::head`]) and its approach Δ = −(z + h_p)·cos δ; the patches that touch
 //!    (Δ > 0, or NaN, which then propagates) are queued with what their force needs (the rest of
 //!    the table's row, [`WheelRailTable::row`]: the fields of [`WheelRailTable::rows_at`]);
-//! 2. the queued patches four at a time ([`Quad`]: 256-bit vectors where the machine has AVX2,
+//! 2. the queued patches four at a time ([`Quad`]: 256-bit vectors where the machine has AVX2 and `RAILDYN_SIMD` allows it (`raildyn-simd`),
 //!    four scalars otherwise): the normal force and the patch at that load
 //!    ([`PatchRow::loaded_on`]: Halley's iteration with a lane's steps stopped once it has
 //!    converged), the creepages, the creep law (Kalker and Shen–Hedrick–Elkins in the lanes,
@@ -162,7 +162,7 @@ impl Model {
         }
         let speed = track.speed;
         #[cfg(target_arch = "x86_64")]
-        if let Some(v3) = pulp::x86::V3::try_new() {
+        if let Some(v3) = raildyn_simd::v3() {
             v3.vectorize(Avx2 {
                 model: self,
                 v3,
