@@ -137,11 +137,36 @@ same() { # file level...
 others=("${levels[@]:1}")
 same track.csv "${others[@]}"
 same curving.txt "${others[@]}"
-same curving.json "${others[@]}"
-same stability.txt "${others[@]}"
-with_fma=()
+# The JSON's full-precision numbers come from faer's SVD and LU, whose scalar kernels (qemu-sse4)
+# round differently from its AVX2 ones: byte for byte with AVX2, within 1e-12 relative without.
+close() { # file level
+    python3 - "$out/native/$1" "$out/$2/$1" <<'PY' || { echo "DIFFERS beyond 1e-12: $1 at $2" >&2; status=1; }
+import json, sys
+def walk(a, b, path="$"):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys(), path
+        for k in a:
+            walk(a[k], b[k], f"{path}.{k}")
+    elif isinstance(a, list):
+        assert len(a) == len(b), path
+        for i, (x, y) in enumerate(zip(a, b)):
+            walk(x, y, f"{path}[{i}]")
+    elif isinstance(a, float):
+        assert abs(a - b) <= 1e-12 * max(abs(a), abs(b), 1e-300), f"{path}: {a} vs {b}"
+    else:
+        assert a == b, path
+walk(*(json.load(open(f)) for f in sys.argv[1:3]))
+PY
+    echo "within 1e-12: $1 at $2"
+}
+with_avx2=()
 for level in "${others[@]}"; do
-    [ "$level" = qemu-sse4 ] || with_fma+=("$level")
+    [ "$level" = qemu-sse4 ] || with_avx2+=("$level")
 done
-same forces.csv "${with_fma[@]}"
+same curving.json "${with_avx2[@]}"
+for level in "${others[@]}"; do
+    if [ "$level" = qemu-sse4 ]; then close curving.json "$level"; fi
+done
+same stability.txt "${others[@]}"
+same forces.csv "${with_avx2[@]}"
 exit $status
