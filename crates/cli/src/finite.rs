@@ -4,8 +4,8 @@
 //! The solvers check their own results (a NaN pivot, singular value or residual is a typed
 //! error there); this is the last guard, for whatever a check upstream missed:
 //! - **JSON**: `serde_json` writes a NaN or ±∞ as `null`, silently. A `null` is therefore refused
-//!   unless its key is one the command documents as nullable (an absent critical speed, an
-//!   infinite bound); the error names the key's full path, e.g.
+//!   unless its path is one the command documents as nullable (an absent critical speed, an
+//!   infinite bound: [`may_be_null`]); the error names the key's full path, e.g.
 //!   `speeds[0].wheelsets[1].wheels[0].creep_force_longitudinal`.
 //! - **Text**: a field `NaN`, `inf` or `-inf` (Rust's formatting of non-finite numbers) is
 //!   refused, with its line and the header of its column where the line is part of a table.
@@ -46,9 +46,7 @@ pub(crate) fn check(text: &str, nullable: &[&str]) -> Result<(), NotFinite> {
 fn check_json(value: &Value, path: &str, nullable: &[&str]) -> Result<(), NotFinite> {
     match value {
         Value::Null => {
-            // A null element of an array is never "absent": only a nullable key may be null.
-            let key = path.rsplit('.').next().unwrap_or(path);
-            if !key.ends_with(']') && nullable.contains(&key) {
+            if nullable.iter().any(|entry| may_be_null(path, entry)) {
                 Ok(())
             } else {
                 Err(NotFinite(format!("JSON key {path} is null")))
@@ -67,6 +65,38 @@ fn check_json(value: &Value, path: &str, nullable: &[&str]) -> Result<(), NotFin
             check_json(v, &inner, nullable)
         }),
         Value::Bool(_) | Value::Number(_) | Value::String(_) => Ok(()),
+    }
+}
+
+/// Whether the null at `path` (`a.b[3].c`) is one that `entry` documents: `entry` is the path's
+/// tail with indices written `[]` (`b[].c` matches `x.b[3].c`, not `x.c`), or, after `$.`, the
+/// whole path (`$.omega` is the top-level `omega` only). A null element of an array
+/// (`bracket[1]`) is never "absent" and matches nothing.
+fn may_be_null(path: &str, entry: &str) -> bool {
+    if path.ends_with(']') {
+        return false;
+    }
+    let mut general = String::with_capacity(path.len());
+    let mut in_index = false;
+    for c in path.chars() {
+        match c {
+            '[' => {
+                in_index = true;
+                general.push_str("[]");
+            }
+            ']' => in_index = false,
+            _ if in_index => {}
+            _ => general.push(c),
+        }
+    }
+    match entry.strip_prefix("$.") {
+        Some(whole) => general == whole,
+        None => {
+            general == entry
+                || general
+                    .strip_suffix(entry)
+                    .is_some_and(|head| head.ends_with('.'))
+        }
     }
 }
 
@@ -173,6 +203,16 @@ mod tests {
         let e = check(json, &[]).unwrap_err();
         assert_eq!(e.0, "JSON key speeds[0].wheelsets[0].wheels[0].fx is null");
         assert_eq!(check(json, &["fx"]), Ok(()));
+        assert_eq!(check(json, &["wheels[].fx"]), Ok(()));
+        assert!(check(json, &["$.fx"]).is_err(), "anchored at the root");
+        assert!(check(json, &["x.fx"]).is_err(), "another parent");
+        assert!(
+            check(r#"{"afx": null}"#, &["fx"]).is_err(),
+            "a whole key, not a suffix"
+        );
+        let stability = r#"{"omega": null, "crossings": [{"omega": null}]}"#;
+        let e = check(stability, &["$.omega"]).unwrap_err();
+        assert_eq!(e.0, "JSON key crossings[0].omega is null");
         // A null element of a nullable array is not absent: it is refused.
         assert!(check(r#"{"bracket": [1.0, null]}"#, &["bracket"]).is_err());
         assert_eq!(

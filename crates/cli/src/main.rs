@@ -57,60 +57,77 @@ enum Command {
     Study(cmd::study::StudyArgs),
 }
 
-const NULLABLE_SCALE: &[&str] = &["quantity"];
+// The JSON paths each command documents as nullable, in `finite::check`'s form: a path's tail with
+// indices as `[]`, or the whole path after `$.`. Every other null is a NaN or ±∞ that serde wrote.
+const NULLABLE_SCALE: &[&str] = &["parameters[].quantity"];
 const NULLABLE_STABILITY: &[&str] = &[
-    "critical_speed",
-    "frequency_hz",
-    "mode",
-    "omega",
-    "stable_up_to",
-    "crossings",
-    "termination",
-    "model_critical_speed_times_velocity_factor",
-    "model_omega_over_time_factor",
+    "$.critical_speed",
+    "$.frequency_hz",
+    "$.mode",
+    "$.omega",
+    "$.stable_up_to",
+    "$.crossings",
+    "$.termination",
+    "$.full_size.critical_speed",
+    "$.full_size.omega",
+    "$.full_size.frequency_hz",
+    "$.full_size.model_critical_speed_times_velocity_factor",
+    "$.full_size.model_omega_over_time_factor",
 ];
-const NULLABLE_CALIBRATE: &[&str] = &["at_bound", "lower", "upper", "condition_number"];
+const NULLABLE_CALIBRATE: &[&str] = &[
+    "free[].at_bound",
+    "free[].lower",
+    "free[].upper",
+    "$.condition_number",
+];
 const NULLABLE_CURVING: &[&str] = &[];
 const NULLABLE_BIFURCATION: &[&str] = &[
-    "flange_contact_mm",
-    "critical_speed",
-    "omega",
-    "stable",
-    "lowest_limit_cycle",
+    "$.flange_contact_mm",
+    "$.lowest_limit_cycle",
+    "branches[].critical_speed",
+    "branches[].omega",
+    "branches[].stable",
 ];
 const NULLABLE_HERTZ: &[&str] = &[];
 const NULLABLE_KALKER: &[&str] = &[];
-const NULLABLE_CONICITY: &[&str] = &["flange_contact_mm"];
+const NULLABLE_CONICITY: &[&str] = &["$.flange_contact_mm"];
 const NULLABLE_NADAL: &[&str] = &[];
-const NULLABLE_DOE: &[&str] = &["alpha", "categorical", "level", "natural"];
-const NULLABLE_RSM: &[&str] = &["optimum", "press", "pred_r_squared"];
+const NULLABLE_DOE: &[&str] = &["$.alpha", "$.categorical", "runs[].level", "runs[].natural"];
+const NULLABLE_RSM: &[&str] = &["$.optimum", "$.press", "$.pred_r_squared"];
 const NULLABLE_CRITERIA: &[&str] = &[
-    "delta_q_limit",
-    "f0_hz",
-    "first_exceedance_m",
-    "limit",
-    "limit_source",
-    "margin",
-    "overlap",
-    "passed",
-    "peak_bin_hz",
-    "search_band_hz",
-    "section_m",
-    "segment_s",
+    "$.settings.delta_q_limit",
+    "$.settings.stability.f0_hz",
+    "$.settings.stability.overlap",
+    "$.settings.stability.search_band_hz",
+    "$.settings.stability.section_m",
+    "$.settings.stability.segment_s",
+    "stability.first_exceedance_m",
+    "stability.peak_bin_hz",
+    "delta_q_over_q0.limit",
+    "delta_q_over_q0.limit_source",
+    "delta_q_over_q0.margin",
+    "delta_q_over_q0.passed",
 ];
 const NULLABLE_FILTER: &[&str] = &[];
-const NULLABLE_SPECTRUM: &[&str] = &["band_hz"];
+const NULLABLE_SPECTRUM: &[&str] = &["$.band_hz"];
 const NULLABLE_TRACK: &[&str] = &[];
 const NULLABLE_SIMULATE: &[&str] = &[];
 const NULLABLE_HUNTING: &[&str] = &[
-    "critical_speed",
-    "critical_speed_kmh",
-    "bracket",
-    "linear_critical_speed",
-    "linear_frequency_hz",
-    "stopped",
+    "$.critical_speed",
+    "$.critical_speed_kmh",
+    "$.bracket",
+    "$.linear_critical_speed",
+    "$.linear_frequency_hz",
+    "speeds[].stopped",
+    "bisection[].stopped",
 ];
-const NULLABLE_STUDY: &[&str] = &["error", "level", "simulated", "relative_difference"];
+const NULLABLE_STUDY: &[&str] = &[
+    "responses[].level",
+    "verifications[].level",
+    "verifications[].simulated",
+    "verifications[].error",
+    "verifications[].relative_difference",
+];
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
@@ -119,7 +136,7 @@ fn main() -> ExitCode {
         eprintln!("error: {e}");
         return ExitCode::FAILURE;
     }
-    // Each command with the JSON keys it documents as nullable (finite.rs): an absent result
+    // Each command with the JSON paths it documents as nullable (finite.rs): an absent result
     // (no critical speed in the range, a section without flange contact…) or an infinite
     // bound. Any other null, and any NaN or inf in a text report, fails the command.
     let (outcome, nullable): (anyhow::Result<String>, &[&str]) = match cli.command {

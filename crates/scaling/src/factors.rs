@@ -112,7 +112,8 @@ impl SimilarityFactors {
     /// The DLR/Jaschinski strategy from the length factor φ_l [-] and the density factor φ_ρ [-].
     ///
     /// # Errors
-    /// [`ScalingError::InvalidFactor`] naming the factor when either is ≤ 0, NaN or infinite.
+    /// [`ScalingError::InvalidFactor`] naming the factor when either is ≤ 0, NaN or infinite,
+    /// or naming the mass factor φ_m = φ_ρ·φ_l³ when it overflows.
     ///
     /// # Examples
     /// ```
@@ -130,8 +131,9 @@ impl SimilarityFactors {
             length,
             // eq. 13: φ_t²/φ_l = 1.
             time: length.sqrt(),
-            // eq. 8.
-            mass: density * length.powi(3),
+            // eq. 8; a product that overflows (φ_ρ·φ_l³ > f64::MAX) is refused by name here,
+            // or every derived factor would be NaN.
+            mass: check(Factor::Mass, density * length.powi(3))?,
             modulus: 1.0,
         })
     }
@@ -543,6 +545,15 @@ mod tests {
         assert!(close(f.frequency(), 1.0 / s5));
         assert!(close(f.contact_ellipse(), 312.5f64.cbrt()));
         assert!(close(f.density(), 0.5));
+    }
+
+    #[test]
+    fn a_mass_factor_that_overflows_is_refused_by_name() {
+        // φ_ρ·φ_l³ = 1e200·1e600 overflows; φ_ρ = φ_m/φ_l³ would then be ∞/∞ = NaN.
+        assert!(matches!(
+            SimilarityFactors::dlr(1e200, 1e200),
+            Err(ScalingError::InvalidFactor { factor: Factor::Mass, value }) if value.is_infinite()
+        ));
     }
 
     #[test]

@@ -44,6 +44,15 @@ pub enum SimulationError {
     /// The track could not be queried or built.
     #[error("track: {0}")]
     Track(#[from] raildyn_track::TrackError),
+    /// A force or moment of the static equilibrium's residual was NaN or infinite (its message
+    /// carries no number, so that a report listing failed runs stays finite).
+    #[error(
+        "static equilibrium: a force or moment of the residual is not finite after {iterations} Newton iterations (a NaN or infinite parameter or state?)"
+    )]
+    StaticsNotFinite {
+        /// Iterations done.
+        iterations: usize,
+    },
     /// The static equilibrium was not found.
     #[error(
         "static equilibrium: {what} after {iterations} Newton iterations (residual {residual} N)"

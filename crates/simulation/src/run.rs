@@ -62,7 +62,8 @@ fn straight(length: f64) -> Result<Layout> {
 /// The static equilibrium (module docs).
 ///
 /// # Errors
-/// [`SimulationError::Statics`] if Newton's method stalls or does not converge.
+/// [`SimulationError::Statics`] if Newton's method stalls or does not converge;
+/// [`SimulationError::StaticsNotFinite`] if a residual force or moment is NaN or infinite.
 pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
     let reach = model
         .bodies()
@@ -139,11 +140,7 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
     // A NaN residual enters the loop and is reported there.
     while largest(&r).is_nan() || largest(&r) > STATIC_TOLERANCE {
         if !largest(&r).is_finite() {
-            return Err(SimulationError::Statics {
-                what: "a force or moment of the residual is not finite",
-                iterations,
-                residual: largest(&r),
-            });
+            return Err(SimulationError::StaticsNotFinite { iterations });
         }
         if iterations == MAX_ITERATIONS {
             return Err(SimulationError::Statics {

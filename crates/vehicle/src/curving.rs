@@ -343,16 +343,15 @@ pub(crate) fn solve_steady(
         });
     }
     // Backward error ‖A·x − b‖∞ / (‖A‖∞·‖x‖∞ + ‖b‖∞), all finite here.
-    let norm_inf = |rows: usize, cols: usize, f: &dyn Fn(usize, usize) -> f64| {
-        (0..rows)
-            .map(|i| (0..cols).map(|j| f(i, j).abs()).sum::<f64>())
+    // ∞-norm of a matrix: the largest row sum of |entries| (a column's largest |entry|).
+    let norm_inf = |m: &Mat<f64>| {
+        (0..m.nrows())
+            .map(|i| (0..m.ncols()).map(|j| m[(i, j)].abs()).sum::<f64>())
             .fold(0.0, f64::max)
     };
     let residual = &bordered * &x - &b;
-    let scale = norm_inf(size, size, &|i, j| bordered[(i, j)])
-        * norm_inf(size, 1, &|i, _| x[(i, 0)])
-        + norm_inf(size, 1, &|i, _| b[(i, 0)]);
-    let misfit = norm_inf(size, 1, &|i, _| residual[(i, 0)]);
+    let scale = norm_inf(&bordered) * norm_inf(&x) + norm_inf(&b);
+    let misfit = norm_inf(&residual);
     // (x = b = 0 solves exactly.)
     let backward_error = if scale == 0.0 { misfit } else { misfit / scale };
     if backward_error.is_nan() || backward_error > BACKWARD_ERROR {

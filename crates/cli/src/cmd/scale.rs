@@ -84,9 +84,17 @@ fn with_option(e: ScalingError) -> anyhow::Error {
 
 fn factors(args: &ScaleArgs) -> Result<SimilarityFactors> {
     let f = match (args.density_factor, args.time_factor, args.mass_factor) {
-        (Some(density), None, None) => SimilarityFactors::dlr(args.length_factor, density),
+        (Some(density), None, None) => SimilarityFactors::dlr(args.length_factor, density)
+            .map_err(|e| match e {
+                // φ_m = φ_ρ·φ_l³ is derived here: its overflow comes from both options.
+                ScalingError::InvalidFactor {
+                    factor: Factor::Mass,
+                    ..
+                } => anyhow!("--length-factor and --density-factor: {e} (φ_m = φ_ρ·φ_l³)"),
+                other => with_option(other),
+            })?,
         (None, Some(time), Some(mass)) => {
-            SimilarityFactors::user_defined(args.length_factor, time, mass)
+            SimilarityFactors::user_defined(args.length_factor, time, mass).map_err(with_option)?
         }
         _ => {
             return Err(anyhow!(
@@ -94,8 +102,7 @@ fn factors(args: &ScaleArgs) -> Result<SimilarityFactors> {
                  --mass-factor (user-defined strategy)"
             ));
         }
-    }
-    .map_err(with_option)?;
+    };
     match args.modulus_factor {
         Some(e) => f.with_modulus_factor(e).map_err(with_option),
         None => Ok(f),

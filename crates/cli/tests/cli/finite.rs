@@ -62,3 +62,22 @@ fn a_simd_level_that_names_nothing_is_refused() {
         assert!(out.status.success(), "RAILDYN_SIMD={level}");
     }
 }
+
+#[test]
+fn a_mass_factor_that_overflows_names_both_options() {
+    // φ_m = φ_ρ·φ_l³ = 1e200·1e600 overflows; before its check every derived factor was NaN.
+    let out = raildyn(&[
+        "scale",
+        "--length-factor",
+        "1e200",
+        "--density-factor",
+        "1e200",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--length-factor and --density-factor: mass factor")
+            && stderr.contains("got inf"),
+        "{stderr}"
+    );
+}
