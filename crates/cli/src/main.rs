@@ -111,7 +111,9 @@ const NULLABLE_CRITERIA: &[&str] = &[
 const NULLABLE_FILTER: &[&str] = &[];
 const NULLABLE_SPECTRUM: &[&str] = &["$.band_hz"];
 const NULLABLE_TRACK: &[&str] = &[];
-const NULLABLE_SIMULATE: &[&str] = &[];
+// `simulate`, `simulate static` and `simulate steady` (one command): a lifted wheel's Y/Q in
+// `simulate steady` (Q = 0) is null.
+const NULLABLE_SIMULATE: &[&str] = &["y_over_q"];
 const NULLABLE_HUNTING: &[&str] = &[
     "$.critical_speed",
     "$.critical_speed_kmh",

@@ -77,4 +77,34 @@ pub enum SimulationError {
         /// What happened.
         what: String,
     },
+    /// The curve at the steady-curving distance S is not constant under the vehicle
+    /// (`crate::steady`).
+    #[error("steady curving at S = {distance} m: the curve is not constant under {body}: {what}")]
+    SteadyNotConstant {
+        /// The vehicle's reference distance S [m].
+        distance: f64,
+        /// The body, or the stretch of track, where it varies.
+        body: String,
+        /// What varies, with its values.
+        what: String,
+    },
+    /// The steady curving solution was not found (`crate::steady`).
+    #[error("steady curving: {what} after {iterations} Newton iterations (residual {residual} N)")]
+    Steady {
+        /// Why it stopped.
+        what: &'static str,
+        /// Iterations done (summed over the continuation's speeds).
+        iterations: usize,
+        /// Largest residual force or moment [N or N·m].
+        residual: f64,
+    },
+    /// A force or moment of the steady curving residual was NaN or infinite (no number in the
+    /// message, as [`SimulationError::StaticsNotFinite`]).
+    #[error(
+        "steady curving: a force or moment of the residual is not finite after {iterations} Newton iterations"
+    )]
+    SteadyNotFinite {
+        /// Iterations done.
+        iterations: usize,
+    },
 }

@@ -44,7 +44,7 @@
 //! | --- | --- |
 //! | `spring-damper` | `stiffness_kn_per_m` [3], `damping_kns_per_m` [3] (0), `preload_kn` [3] (0) |
 //! | `shear-spring` | `shear_kn_per_m` [2], `axial_kn_per_m`, `free_length_m` |
-//! | `bumpstop` | `axis` (x, y, z), `clearance_mm` [minus, plus] (−1 for none on that side), `stiffness_kn_per_m`, `preload_kn` (0), `smoothing_mm` (0.1), `solid_kn_per_m` and `solid_travel_mm` (none) |
+//! | `bumpstop` | `axis` (x, y, z), `clearance_mm` [minus, plus] (−1 for none on that side), `stiffness_kn_per_m`, `preload_kn` (0), `smoothing_mm` (0.1), `solid_kn_per_m` and `solid_travel_mm` (none), `links` = [{ element, coefficient }] (none: a linked stop, one-sided, whose preload is `preload_kn` + Σ coefficient × the element's force and whose stiffness acts from the static state: the Lenoir pusher) |
 //! | `friction` | `axes` ([\"z\"] or two), `friction`, `normal_kn`, `stick_kn_per_m` (50 000), `links` = [{ element, coefficient }] |
 //! | `rotational-spring` | `stiffness_knm_per_rad` [3] (roll, pitch, yaw), `damping_knms_per_rad` [3] (0) |
 //! | `anchor` | `stiffness_kn_per_m`, `damping_kns_per_m` (0): `from` only |
@@ -294,6 +294,16 @@ fn apply_override(root: &mut toml::Table, path: &str, value: f64) -> Result<()> 
         let i: usize = index
             .parse()
             .map_err(|_| unknown("KEY[i] with i a whole number"))?;
+        // An array the file leaves at its default is overridden entry by entry from the
+        // default (contact.table_mm).
+        if !table.contains_key(key)
+            && let Some(default) = default_array(parts[0], key)
+        {
+            table.insert(
+                key.to_owned(),
+                toml::Value::Array(default.iter().map(|&v| toml::Value::Float(v)).collect()),
+            );
+        }
         let array = table
             .get_mut(key)
             .and_then(toml::Value::as_array_mut)
@@ -306,6 +316,15 @@ fn apply_override(root: &mut toml::Table, path: &str, value: f64) -> Result<()> 
         table.insert(key.to_owned(), number);
     }
     Ok(())
+}
+
+/// The default of an array key that a file may leave out, for an override of one of its
+/// entries: `contact.table_mm`.
+fn default_array(section: &str, key: &str) -> Option<Vec<f64>> {
+    match (section, key) {
+        ("contact", "table_mm") => Some(default_table().to_vec()),
+        _ => None,
+    }
 }
 
 /// Reads a vehicle from TOML text (`file` names it in errors) with `options` (module docs).
@@ -481,6 +500,29 @@ pub fn parse(text: &str, file: &str, options: &VehicleOptions) -> Result<Vehicle
         }
         element_names.push(&e.name);
     }
+    // An element's load links as (element index, coefficient); a link to an element the failure
+    // removed is dropped with it.
+    let links_of = |links: &[FileLink], item: &str| -> Result<Vec<(usize, f64)>> {
+        let mut out = Vec::new();
+        for link in links {
+            if removed.contains(&link.element) {
+                continue;
+            }
+            let l = kept
+                .iter()
+                .position(|k| k.name == link.element)
+                .ok_or_else(|| {
+                    item_error(
+                        item.to_owned(),
+                        "links.element",
+                        "an element of the file",
+                        link.element.clone(),
+                    )
+                })?;
+            out.push((l, link.coefficient));
+        }
+        Ok(out)
+    };
     let mut elements = Vec::with_capacity(kept.len());
     for (index, e) in kept.iter().enumerate() {
         let item = format!("element {index} \"{}\"", e.name);
@@ -571,6 +613,7 @@ pub fn parse(text: &str, file: &str, options: &VehicleOptions) -> Result<Vehicle
                 })?;
                 let side = |c: f64| if c < 0.0 { f64::INFINITY } else { c * 1e-3 };
                 let stiffness = triple("stiffness_kn_per_m", &e.stiffness_kn_per_m, None)?[0] * 1e3;
+                let links = links_of(&e.links, &item)?;
                 ElementKind::Bumpstop {
                     axis: axis_of("axis", e.axis.as_deref().unwrap_or("missing"))?,
                     clearance: (side(minus), side(plus)),
@@ -589,6 +632,7 @@ pub fn parse(text: &str, file: &str, options: &VehicleOptions) -> Result<Vehicle
                             ));
                         }
                     },
+                    links,
                 }
             }
             "friction" => {
@@ -599,25 +643,7 @@ pub fn parse(text: &str, file: &str, options: &VehicleOptions) -> Result<Vehicle
                     .iter()
                     .map(|a| axis_of("axes", a))
                     .collect::<Result<Vec<_>>>()?;
-                let mut links = Vec::new();
-                for link in &e.links {
-                    // Links to elements the failure removed are dropped with them.
-                    if removed.contains(&link.element) {
-                        continue;
-                    }
-                    let l = kept
-                        .iter()
-                        .position(|k| k.name == link.element)
-                        .ok_or_else(|| {
-                            item_error(
-                                item.clone(),
-                                "links.element",
-                                "an element of the file",
-                                link.element.clone(),
-                            )
-                        })?;
-                    links.push((l, link.coefficient));
-                }
+                let links = links_of(&e.links, &item)?;
                 ElementKind::Friction {
                     axes,
                     friction: need("friction", e.friction)?,
@@ -836,6 +862,50 @@ mod tests {
                 right.y
             );
         }
+    }
+
+    /// `contact.table_mm[2]` overrides the table's spacing of a file that leaves `table_mm` at
+    /// its default (the range stays the default's).
+    #[test]
+    fn table_spacing_overrides_the_default() {
+        assert!(!MANCHESTER.contains("table_mm"));
+        let with = |overrides: Vec<(String, f64)>| {
+            parse(
+                MANCHESTER,
+                "m.toml",
+                &VehicleOptions {
+                    overrides,
+                    ..VehicleOptions::default()
+                },
+            )
+            .unwrap()
+        };
+        let default = with(Vec::new());
+        let finer = with(vec![("contact.table_mm[2]".into(), 0.025)]);
+        assert_eq!(
+            default.model.contact.left.range(),
+            finer.model.contact.left.range()
+        );
+        let (from, to) = finer.model.contact.left.range();
+        // Rows at 0.025 mm: (to − from)/0.025 mm intervals; at 0.05 mm half as many.
+        let rows = |t: &crate::wheel_rail::WheelRailTable| t.locate(to - 1e-9).unwrap().0;
+        assert_eq!(
+            rows(&finer.model.contact.left),
+            2 * rows(&default.model.contact.left) + 1
+        );
+        assert!(
+            ((to - from) / 0.025e-3 - 1.0 - rows(&finer.model.contact.left) as f64).abs() < 1e-6
+        );
+        let e = parse(
+            MANCHESTER,
+            "m.toml",
+            &VehicleOptions {
+                overrides: vec![("contact.table_mm[3]".into(), 0.025)],
+                ..VehicleOptions::default()
+            },
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("an index inside the array"), "{e}");
     }
 
     #[test]

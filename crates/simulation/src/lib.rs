@@ -7,6 +7,7 @@ pub mod error;
 pub mod hunting;
 pub mod model;
 pub mod run;
+pub mod steady;
 pub mod wheel_rail;
 
 pub use error::{Result, SimulationError};

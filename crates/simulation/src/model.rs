@@ -142,6 +142,15 @@ pub enum ElementKind {
         /// A second stiffness k₂ [N/m] from a travel t₂ beyond contact (elastic, then solid: a
         /// side bearer), or `None`.
         solid: Option<(f64, f64)>,
+        /// Load links (index into the model's elements, coefficient c_k [-]); empty for a plain
+        /// stop. A linked stop (the pusher of a Lenoir link, freight paper §2.2 eq. 1 and
+        /// Appendix A.4–A.5) is one-sided and touches at rest: its force is the stop law at the
+        /// penetration p − p_rest with the preload F₀ + Σ c_k·F_k (the linked elements' signals
+        /// now, not their changes), p_rest its penetration in the static equilibrium
+        /// ([`Model::set_rest_deflections`]); in the statics p − p_rest = 0, so that the stop
+        /// carries F₀ + Σ c_k·F_k there whatever the axlebox's position (the compliance k acts
+        /// from the static state on, it does not relax the preload).
+        links: Vec<(usize, f64)>,
     },
     /// Coulomb friction on one axis (or in the plane of two) with a stick spring in series with
     /// a slider (research note §1.3): F_trial = k_s·(u − z); |F| ≤ μN, the slider z moving when
@@ -231,6 +240,9 @@ pub struct Model {
     brake_reaction: Vec<Option<usize>>,
     /// Static signals F_k,static of the elements (from the static equilibrium) [N].
     static_signals: Vec<f64>,
+    /// Whether every friction element sticks (its limit μN taken as infinite:
+    /// [`Model::set_friction_stick`]).
+    friction_stick: bool,
     /// The distinct (body i, body j) pairs that elements join.
     pairs: Vec<(usize, usize)>,
     /// Per body, (m, m, m, I_x, I_y, I_z) [kg, kg·m²]: the divisors of the forces and moments.
@@ -300,6 +312,9 @@ pub struct Workspace {
     /// Per body pair: frame j's offset and rotation relative to frame i.
     relative: Vec<([f64; 3], [f64; 3])>,
     pub(crate) signals: Vec<f64>,
+    /// When `Some`, each element's force on its body i (`from`) in body i's frame [N], recorded
+    /// by the evaluation ([`Model::element_forces_at`]); `None` in runs.
+    element_forces: Option<Vec<[f64; 3]>>,
     pub(crate) forces: Vec<[f64; DOF]>,
     /// The sliders' rates of the last evaluation [m/s].
     slider_rates: Vec<f64>,
@@ -424,6 +439,26 @@ impl Model {
                 value: 0.0,
             });
         }
+        // A linked stop is evaluated after the plain elements and before the friction elements
+        // (`lanes`): it may link to neither a friction element nor another linked stop.
+        let linked_stop = |e: &Element| matches!(&e.kind, ElementKind::Bumpstop { links, .. } if !links.is_empty());
+        for (index, e) in elements.iter().enumerate() {
+            if let ElementKind::Bumpstop { links, .. } = &e.kind {
+                for &(l, _) in links {
+                    let target = &elements[l];
+                    if linked_stop(target) || matches!(target.kind, ElementKind::Friction { .. }) {
+                        return Err(SimulationError::InvalidItem {
+                            item: format!("element {index} \"{}\"", e.name),
+                            key: "links.element".to_owned(),
+                            expected:
+                                "an element that is neither a friction element nor a linked stop"
+                                    .to_owned(),
+                            value: target.name.clone(),
+                        });
+                    }
+                }
+            }
+        }
         wheelsets.sort_by(|&a, &b| bodies[b].position[0].total_cmp(&bodies[a].position[0]));
         // The order of evaluation: friction elements after the elements they link to (links to
         // friction elements are refused by `check_element`).
@@ -530,6 +565,7 @@ impl Model {
             sliders,
             brake_reaction,
             static_signals: vec![0.0; n],
+            friction_stick: false,
             pairs,
         })
     }
@@ -561,6 +597,7 @@ impl Model {
             frames: vec![FrameGeometry::default(); self.bodies.len()],
             relative: vec![([0.0; 3], [0.0; 3]); self.pairs.len()],
             signals: vec![0.0; self.elements.len()],
+            element_forces: None,
             slider_rates: vec![0.0; self.sliders],
             seen_pos: vec![[0.0; DOF]; self.bodies.len()],
             seen_vel: vec![[0.0; DOF]; self.bodies.len()],
@@ -688,6 +725,9 @@ impl Model {
                     apply(&mut ws.forces[b], [0.0; 3], moment, wheelset);
                 }
                 ws.signals[c.k] = m[2];
+                if let Some(record) = ws.element_forces.as_mut() {
+                    record[c.k] = [0.0; 3];
+                }
             }
             Fast::Anchor { stiffness, damping } => {
                 // Body i's x against its frame: the force on i is −k·x − c·ẋ (the point stays,
@@ -695,6 +735,9 @@ impl Model {
                 let f = -stiffness * qi[0] - damping * vi[0];
                 ws.forces[c.bi][0] += f;
                 ws.signals[c.k] = f;
+                if let Some(record) = ws.element_forces.as_mut() {
+                    record[c.k] = [f, 0.0, 0.0];
+                }
             }
             Fast::Shear { .. }
             | Fast::Stop { .. }
@@ -780,6 +823,68 @@ impl Model {
         Ok(())
     }
 
+    /// Makes every friction element stick (`true`): its limit μN is taken as infinite, so its
+    /// slider never moves and its force is the stick spring's k_s·(u − z) however large — the
+    /// friction model of a quasi-static curving analysis (`raildyn simulate --friction stick`,
+    /// [`crate::steady`]); `false` (the default) restores Coulomb's limit.
+    pub fn set_friction_stick(&mut self, stick: bool) {
+        self.friction_stick = stick;
+    }
+
+    /// Whether every friction element sticks ([`Model::set_friction_stick`]).
+    pub fn friction_sticks(&self) -> bool {
+        self.friction_stick
+    }
+
+    /// Sets each linked stop's penetration at rest p_rest (the pushers of
+    /// [`ElementKind::Bumpstop`]'s `links`) from the bodies' displacements `pos` [m, rad] (a
+    /// state's first block) with the relative frames of the last evaluation in `ws`: once, after
+    /// the static equilibrium.
+    pub fn set_rest_deflections(&mut self, pos: &[f64], ws: &Workspace) {
+        let mut batches = std::mem::take(&mut self.batches);
+        batches.set_rest(pos, ws);
+        self.batches = batches;
+    }
+
+    /// Every element's force on its body i (`from`), in body i's track-following frame (x
+    /// forward, y left, z up) [N], element by element, at distance `s` [m] and `state` (as
+    /// [`Model::forces`] with `statics`); a rotational spring's is zero (it carries a moment).
+    ///
+    /// # Errors
+    /// As [`Model::forces`].
+    pub fn element_forces_at(
+        &self,
+        track: &TrackInput<'_>,
+        s: f64,
+        state: &[f64],
+        statics: bool,
+        ws: &mut Workspace,
+    ) -> Result<Vec<[f64; 3]>> {
+        ws.element_forces = Some(vec![[0.0; 3]; self.elements.len()]);
+        let outcome = self.forces(track, s, state, statics, ws);
+        let recorded = ws.element_forces.take().unwrap_or_default();
+        outcome.map(|()| recorded)
+    }
+
+    /// Each friction element's normal force N = max(0, N₀ + Σ c_k·(F_k − F_k,static)) [N] from
+    /// the signals of the last evaluation in `ws` (element by element; `None` for the other
+    /// kinds).
+    pub fn friction_normals(&self, ws: &Workspace) -> Vec<Option<f64>> {
+        self.elements
+            .iter()
+            .map(|e| match &e.kind {
+                ElementKind::Friction { normal, links, .. } => {
+                    let sum: f64 = links
+                        .iter()
+                        .map(|&(k, c)| c * (ws.signals[k] - self.static_signals[k]))
+                        .sum();
+                    Some((normal + sum).max(0.0))
+                }
+                _ => None,
+            })
+            .collect()
+    }
+
     /// The signals of the last evaluation (element k's axial, stop or friction force) [N].
     pub fn signals<'a>(&self, ws: &'a Workspace) -> &'a [f64] {
         &ws.signals
@@ -826,6 +931,8 @@ enum Fast {
         preload: f64,
         smoothing: f64,
         solid: Option<(f64, f64)>,
+        /// Range of its load links in the model's flat list (empty: a plain stop).
+        links: (usize, usize),
     },
     Friction {
         axes: [usize; 2],
@@ -880,14 +987,20 @@ impl Compiled {
                 preload,
                 smoothing,
                 solid,
-            } => Fast::Stop {
-                axis: axis.index(),
-                clearance: *clearance,
-                stiffness: *stiffness,
-                preload: *preload,
-                smoothing: *smoothing,
-                solid: *solid,
-            },
+                links,
+            } => {
+                let from = links_out.len();
+                links_out.extend_from_slice(links);
+                Fast::Stop {
+                    axis: axis.index(),
+                    clearance: *clearance,
+                    stiffness: *stiffness,
+                    preload: *preload,
+                    smoothing: *smoothing,
+                    solid: *solid,
+                    links: (from, links_out.len()),
+                }
+            }
             ElementKind::Friction {
                 axes,
                 friction,
@@ -1199,6 +1312,7 @@ fn check_element(
             preload,
             smoothing,
             solid,
+            links,
             ..
         } => {
             if !(clearance.0 >= 0.0 && clearance.1 >= 0.0) {
@@ -1214,6 +1328,20 @@ fn check_element(
             if let Some((k2, travel)) = solid {
                 positive("solid stiffness", *k2)?;
                 non_negative("solid travel", *travel)?;
+            }
+            if !links.is_empty() && clearance.0.is_finite() == clearance.1.is_finite() {
+                return Err((
+                    "clearance (a linked stop acts on one side only)",
+                    "infinite on exactly one side",
+                    clearance.0.min(clearance.1),
+                ));
+            }
+            for &(l, c) in links {
+                finite("link coefficient", c)?;
+                if l >= count || l == index {
+                    #[allow(clippy::cast_precision_loss)]
+                    return Err(("link", "another element of the vehicle", l as f64));
+                }
             }
         }
         ElementKind::Friction {

@@ -47,6 +47,11 @@ pub struct Statics {
     pub iterations: usize,
     /// Largest residual [N or N·m].
     pub residual: f64,
+    /// Every element's force on its body i (`from`) at rest, in body i's frame (x forward, y
+    /// left, z up) [N] ([`Model::element_forces_at`]; friction elements carry nothing at rest).
+    pub element_forces: Vec<[f64; 3]>,
+    /// Every friction element's normal force N at rest [N] (`None` for the other kinds).
+    pub friction_normals: Vec<Option<f64>>,
 }
 
 /// A straight level track of `length` [m] for the statics of `model`'s gauge.
@@ -203,18 +208,25 @@ pub fn static_equilibrium(model: &mut Model) -> Result<Statics> {
     model.forces(&track, s, &state, true, &mut ws)?;
     let signals = model.signals(&ws).to_vec();
     model.set_static_signals(&signals)?;
+    model.set_rest_deflections(&state[..DOF * nb], &ws);
     model.unload_sliders(&mut state, &ws);
+    // The elements at rest, as a run starts from them (friction unloaded, linked stops at
+    // their rest deflection).
+    let element_forces = model.element_forces_at(&track, s, &state, false, &mut ws)?;
+    let friction_normals = model.friction_normals(&ws);
     Ok(Statics {
         state,
         wheels: ws.wheels.clone(),
         iterations,
         residual: largest(&r),
+        element_forces,
+        friction_normals,
     })
 }
 
 /// Gaussian elimination with partial pivoting of the n×n row-major `a` against `b` (solution in
 /// `b`); `false` if singular, or if an entry or the solution is NaN or infinite.
-fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+pub(crate) fn solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     // A NaN or infinite entry makes no pivot test meaningful (a max fold would skip a NaN).
     if a.iter().chain(b.iter()).any(|v| !v.is_finite()) {
         return false;

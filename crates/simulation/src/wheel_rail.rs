@@ -1,5 +1,5 @@
 //! Tabulated elastic wheel–rail contact: one table per wheel and rail pair over the wheel's
-//! lateral position relative to its own rail, with up to three patches per wheel (tread, flange
+//! lateral position relative to its own rail, with up to four patches per wheel (tread, flange
 //! root and flange flank: zones split where the single contact jumps), Hertz normal contact and
 //! Kalker's linear coefficients at a reference load.
 //!
@@ -12,13 +12,33 @@
 //! ```text
 //! G(η) = z_a + ζ_w(η − d) − z_r(η)
 //! ```
-//! The wheel profile is split into up to three zones — tread, flange root, flange flank — in the
-//! middles of the two largest jumps of the single contact point across the range (no contact
-//! moves across a split); each zone's smallest gap
+//! The wheel profile is split into up to [`PATCHES`] zones (tread, flange root, flank) in the
+//! middles of the largest jumps of the single contact point across the range (no single
+//! contact moves across a split); each zone's smallest gap
 //! h_p(d) = min_η (ζ_w(η − d) − z_r(η)) over the zone is a candidate patch p (the minimum of the
 //! difference of two polylines lies at a vertex of one of them, so every vertex is tried). The
-//! tables are normalised so that the tread gap of the centred wheel is 0: a wheel whose axle
-//! stands z above its nominal height has the vertical gap z + h_p(d) at patch p.
+//! minimum over a fixed part of the wheel is continuous in d, so every patch appears and
+//! disappears with its own geometry (no step, and no ramp between table rows). The tables are
+//! normalised so that the tread gap of the centred wheel is 0: a wheel whose axle stands z above
+//! its nominal height has the vertical gap z + h_p(d) at patch p.
+//!
+//! Two neighbouring patches whose overlaps join are one contact region, not two (on S1002/54E1
+//! the flange root's zone comes within 0.07 mm of the tread's contact just before the 22 mm jump,
+//! on S1002/60E1 1:40 the tread's two zones within 0.01 mm at the centred position, while a
+//! loaded patch overlaps by 0.05–0.1 mm): between the minima of zones k and k + 1 the table keeps
+//! the saddle g_S (the largest gap between them, where the regions meet) and its place. With
+//! the overlaps u_p = −(z + h_p) and the saddle's e = −(z + g_S) > 0 (the regions joined), the
+//! excess e below the saddle is shared in proportion to the valleys' depths D_p = g_S − h_p:
+//! ```text
+//! u_k ← u_k − (1 − θ)·e,  u_{k+1} ← u_{k+1} − θ·e,  θ = (D_k + ε)/(D_k + D_{k+1} + 2ε)
+//! ```
+//! so a zone whose minimum lies on its edge (D = 0: the neighbour's contact seen across the
+//! split) carries almost nothing (ε = [`SHARE_FLOOR`] keeps θ continuous where both valleys
+//! vanish), two equal valleys share the joined region half and half, and each patch keeps its
+//! own overlap while the regions are apart (e ≤ 0): [`shared_overlaps`]. The shares are
+//! continuous in (d, z); they are not the gradient of one potential (each patch's force still
+//! acts along its own normal while θ and the saddle vary with d), a departure from the
+//! conservative single patch that is confined to joined regions.
 //!
 //! At each patch: the contact angle δ (slope angle of the rail there, positive when the rail
 //! rises outwards, i.e. towards the flange), the rolling radius r = −ζ_w, the contact position
@@ -33,6 +53,16 @@
 //! (Kalker 1990: f₁₁ = G·a·b·C₁₁, f₂₂ = G·a·b·C₂₂, f₂₃ = G·(ab)^{3/2}·C₂₃, f₃₃ = G·(ab)²·C₃₃ with
 //! C fixed by a/b, which does not change with the load). A wheel whose gaps are all open carries
 //! nothing: it has lifted.
+//!
+//! Between rows the gap is the cubic Hermite interpolant of the rows' gaps and slopes
+//! dh_p/dd = −tan δ (C¹ in d), and the contact angle is that interpolant's own,
+//! tan δ = −dh_p/dd: the normal force's direction (−s·sin δ, cos δ) is then the gradient of the
+//! overlap −(z + h_p(d)) at every d, so a patch's normal force does no work around a closed path
+//! in (d, z) beyond what the Hertz constant's change along d gives (O(overlap) of it). The other
+//! fields (radius, Hertz and Kalker constants) are interpolated linearly. With a table spacing
+//! halved three times from 0.05 mm, each wheel's mean Y and Q in the freight paper's curve move
+//! by at most 0.8 kN, then 0.3 kN (`tests/simulation_contact.rs`). The zones are found on a
+//! grid of [`JUMP_STEP`] whatever the table's spacing.
 //!
 //! Where a patch is nearly conformal (B/A outside [1/25, 25], about a/b outside the range of
 //! Kalker's table) B is limited to that range; the table counts such rows
@@ -52,11 +82,16 @@ pub const REFERENCE_LOAD: f64 = 50.0e3;
 pub const CURVATURE_RATIO_LIMITS: (f64, f64) = (1.0 / 25.0, 25.0);
 
 /// How far a patch that exists in one row only is lifted towards the row where it does not
-/// [m]: 1 mm, more than any approach, so that it has separated before the next row.
+/// [m]: 1 mm. Only a zone that leaves the rail's lateral extent between two rows exists in one
+/// row only (its gap there is many millimetres: it carries nothing either way).
 pub const OPENING: f64 = 1.0e-3;
 
 /// Gaps from this on mark a patch as open (no contact of its own) [m].
 pub const OPEN_FROM: f64 = 0.5 * OPEN;
+
+/// Spacing of the outward displacements on which the single contact's jumps are found [m]
+/// (independent of the table's spacing).
+pub const JUMP_STEP: f64 = 2.5e-5;
 
 /// Smallest jump of the single contact on the wheel that places the zone split [m].
 pub const MIN_JUMP: f64 = 2.0e-3;
@@ -68,9 +103,10 @@ pub const OPEN: f64 = 1.0;
 /// suffice from D = 10⁻³ to 10⁴).
 pub const SERIES_ITERATIONS: usize = 12;
 
-/// Patches per wheel: tread, flange root and flange flank (zones split where the single contact
-/// jumps; a wheel–rail pair with one jump leaves the last zone empty).
-pub const PATCHES: usize = 3;
+/// Patches per wheel: the wheel split into zones where the single contact jumps (the three
+/// largest jumps: on S1002/54E1 1:20 tread, flange root, the root's steep part and the flank);
+/// a wheel–rail pair with fewer jumps leaves the last zones empty.
+pub const PATCHES: usize = 4;
 
 /// One patch's tabulated quantities at one displacement.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -84,8 +120,11 @@ pub struct PatchRow {
     /// Contact position η_c, outwards from the track centre, in the wheelset frame with d = 0
     /// [m] (the wheel point's η_w).
     pub eta: f64,
-    /// sin δ and cos δ [-] (interpolated with the rest).
+    /// sin δ and cos δ [-] (between rows: from tan δ = −dh_p/dd of the interpolated gap).
     pub trig: (f64, f64),
+    /// tan δ = −dh_p/dd [-] (the envelope's slope; between rows the derivative of the cubic
+    /// Hermite gap, so that the force's direction is the gap's gradient).
+    pub tangent: f64,
     /// Hertz constant K = N_ref/δ_ref^{3/2} [N/m^{3/2}].
     pub stiffness: f64,
     /// (K/N_ref)^{1/3} [m^{-1/2}]: a patch at Hertz approach x has the size of the reference
@@ -103,6 +142,8 @@ pub struct PatchRow {
 pub struct PatchRest {
     /// sin δ [-].
     pub sin: f64,
+    /// cos δ [-] (the bits of [`WheelRailTable::head`]'s).
+    pub cos: f64,
     /// Rolling radius r [m].
     pub radius: f64,
     /// Hertz constant K [N/m^{3/2}].
@@ -143,6 +184,9 @@ pub struct WheelRailTable {
     step: f64,
     /// Rows × patches, row-major.
     rows: Vec<[PatchRow; PATCHES]>,
+    /// Per row, the saddle between patches k and k + 1: (gap g_S [m], normalised as the gaps;
+    /// η_w [m]); the gap is [`OPEN`] where either patch is beside the rail.
+    saddles: Vec<[(f64, f64); PATCHES - 1]>,
     /// Rows whose curvature ratio was limited.
     limited: usize,
     /// Nominal radius r₀ [m].
@@ -265,15 +309,21 @@ impl WheelRailTable {
         let count = ((to - from) / spec.step).round() as usize + 1;
         #[allow(clippy::cast_precision_loss)]
         let at = |i: usize| from + spec.step * i as f64;
-        // The zone splits, in the wheelset frame: the middles of the (up to) two largest jumps
-        // of the single (smallest-gap) contact on the wheel over the range — parts of the
+        // The zone splits, in the wheelset frame: the middles of the (up to PATCHES − 1) largest
+        // jumps of the single (smallest-gap) contact on the wheel over the range — parts of the
         // profile that no single contact reaches (tread to flange root, root to flank), so that
         // no contact moves across a split; without a jump of at least `MIN_JUMP`, one split at
-        // the midpoint between the flank's steepest point and the taping line.
+        // the midpoint between the flank's steepest point and the taping line. The jumps are
+        // found on a grid of `JUMP_STEP` whatever the table's spacing, so that the zones (and
+        // with them every patch) do not move with it.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let fine = ((to - from) / JUMP_STEP).round() as usize + 1;
         let mut previous: Option<f64> = None;
         let mut jumps: Vec<(f64, f64)> = Vec::new();
-        for i in 0..count {
-            if let Some((_, eta_w)) = smallest_gap(&wheel, &rail, at(i), |_| true) {
+        for i in 0..fine {
+            #[allow(clippy::cast_precision_loss)]
+            let d = (from + JUMP_STEP * i as f64).min(to);
+            if let Some((_, eta_w)) = smallest_gap(&wheel, &rail, d, |_| true) {
                 if let Some(p) = previous
                     && (p - eta_w).abs() >= MIN_JUMP
                 {
@@ -300,17 +350,8 @@ impl WheelRailTable {
             }
         };
         let lower = |z: usize| splits.get(z).copied().unwrap_or(f64::NEG_INFINITY);
-        // A zone's smallest gap within this of the split lies on the zone's edge, not at a
-        // contact of its own (the gap still falls into the other zone): three profile spacings.
-        let edge = 3.0
-            * wheel
-                .eta
-                .windows(2)
-                .map(|w| w[1] - w[0])
-                .fold(0.0_f64, f64::max);
         // Pass 1: each zone's smallest gap, where it is, the radius there and the gap's second
-        // derivative; `None` for a zone beside the rail. The tread's minimum on the split is
-        // kept (its radius and position serve the row) but marked open.
+        // derivative; `None` for a zone beside the rail.
         #[derive(Clone, Copy)]
         struct Raw {
             gap: f64,
@@ -318,9 +359,9 @@ impl WheelRailTable {
             radius: f64,
             second: f64,
             slope: f64,
-            open: bool,
         }
         let mut raw: Vec<[Option<Raw>; PATCHES]> = Vec::with_capacity(count);
+        let mut saddle_raw: Vec<[Option<(f64, f64)>; PATCHES - 1]> = Vec::with_capacity(count);
         for i in 0..count {
             let d = at(i);
             let mut row = [None; PATCHES];
@@ -341,11 +382,6 @@ impl WheelRailTable {
                     }
                     continue;
                 };
-                let on_edge = (eta_w - lo).abs() <= edge || (eta_w - hi).abs() <= edge;
-                if zone > 0 && on_edge {
-                    // A neighbouring zone's contact seen from this zone's edge: no patch.
-                    continue;
-                }
                 let eta = eta_w + d;
                 let g = |e: f64| -> Option<f64> { Some(wheel.height(e - d)? - rail.height(e)?) };
                 let hb = CURVATURE_HALF_BASE;
@@ -359,9 +395,19 @@ impl WheelRailTable {
                     radius: -wheel.height(eta_w).unwrap_or(-spec.radius),
                     second,
                     slope: rail.slope(eta),
-                    open: zone == 0 && on_edge,
                 });
             }
+            // The gap at the split between neighbouring zones, where their regions meet
+            // (module docs).
+            saddle_raw.push(std::array::from_fn(|k| {
+                match (row[k], row[k + 1], splits.get(k)) {
+                    (Some(_), Some(_), Some(&at)) => {
+                        Some((wheel.height(at)? - rail.height(at + d)?, at))
+                            .filter(|g| g.0.is_finite())
+                    }
+                    _ => None,
+                }
+            }));
             raw.push(row);
         }
         // Pass 2: the contact angle from the envelope of the gap, tan δ = −dh_p/dd (the gap of a
@@ -404,9 +450,10 @@ impl WheelRailTable {
                 let patch = hertz(REFERENCE_LOAD, a_curv, b_curv, spec.material)?;
                 let f = creep_coefficients(&patch, spec.material)?;
                 row[zone] = PatchRow {
-                    gap: if r.open { r.gap + OPEN } else { r.gap },
+                    gap: r.gap,
                     angle,
                     trig: angle.sin_cos(),
+                    tangent: angle.tan(),
                     radius: r.radius,
                     eta: r.eta_w,
                     stiffness: REFERENCE_LOAD / patch.approach().powf(1.5),
@@ -426,7 +473,12 @@ impl WheelRailTable {
                 patch.gap -= reference;
             }
         }
+        let saddles = saddle_raw
+            .iter()
+            .map(|row| row.map(|x| x.map_or((OPEN, 0.0), |(g, eta)| (g - reference, eta))))
+            .collect();
         Ok(Self {
+            saddles,
             start: from,
             step: spec.step,
             rows,
@@ -477,30 +529,105 @@ impl WheelRailTable {
 
     /// Patch `p`'s gap [m], lateral offset η [m] and cos δ [-] at `at` from
     /// [`WheelRailTable::locate`]: the fields of [`WheelRailTable::row`] that decide whether the
-    /// patch is loaded, computed alike.
+    /// patch is loaded, computed alike. Between two rows where the patch exists the gap is the
+    /// cubic Hermite interpolant of the rows' gaps and slopes dh/dd = −tan δ, and the contact
+    /// angle is that interpolant's: tan δ = −dh/dd, cos δ = 1/√(1 + tan²δ). The normal force
+    /// along (−s·sin δ, cos δ) is then the gradient of the gap's potential (module docs).
     #[inline]
     pub fn head(&self, at: (usize, f64), p: usize) -> (f64, f64, f64) {
         match self.blend(at, p) {
             Blend::Kept(row, gap) => (gap, row.eta, row.trig.1),
             Blend::Between(a, b, t) => {
-                let lerp = |a: f64, b: f64| a + t * (b - a);
-                (
-                    lerp(a.gap, b.gap),
-                    lerp(a.eta, b.eta),
-                    lerp(a.trig.1, b.trig.1),
-                )
+                let (gap, tangent) = self.hermite(a, b, t);
+                let cos = 1.0 / (1.0 + tangent * tangent).sqrt();
+                (gap, a.eta + t * (b.eta - a.eta), cos)
+            }
+        }
+    }
+
+    /// The saddle between patches `k` and `k + 1` at `at` from [`WheelRailTable::locate`]:
+    /// (gap g_S [m], normalised as the gaps; η_w [m]), linearly interpolated; a gap of at least
+    /// [`OPEN_FROM`] where either patch is beside the rail in either row.
+    #[inline]
+    pub fn saddle(&self, (i, t): (usize, f64), k: usize) -> (f64, f64) {
+        let (a, b) = (self.saddles[i][k], self.saddles[i + 1][k]);
+        if a.0 >= OPEN_FROM || b.0 >= OPEN_FROM {
+            return (OPEN, a.1);
+        }
+        (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+    }
+
+    /// The cubic Hermite gap [m] and tan δ = −dh/dd [-] at fraction `t` between rows `a` and
+    /// `b` (slopes −tan δ at the rows; Hermite basis h₀₀ = 2t³ − 3t² + 1, h₁₀ = t³ − 2t² + t,
+    /// h₀₁ = 3t² − 2t³, h₁₁ = t³ − t²).
+    #[inline]
+    fn hermite(&self, a: &PatchRow, b: &PatchRow, t: f64) -> (f64, f64) {
+        (self.hermite_gap(a, b, t), self.hermite_tangent(a, b, t))
+    }
+
+    /// The cubic Hermite gap [m] of [`WheelRailTable::hermite`].
+    #[inline]
+    fn hermite_gap(&self, a: &PatchRow, b: &PatchRow, t: f64) -> f64 {
+        let t2 = t * t;
+        let rise = b.gap - a.gap;
+        let h10 = t * (1.0 - t) * (1.0 - t);
+        let h11 = t2 * (t - 1.0);
+        a.gap + t2 * (3.0 - 2.0 * t) * rise - self.step * (h10 * a.tangent + h11 * b.tangent)
+    }
+
+    /// tan δ = −dh/dd [-] of [`WheelRailTable::hermite`].
+    #[inline]
+    fn hermite_tangent(&self, a: &PatchRow, b: &PatchRow, t: f64) -> f64 {
+        let t2 = t * t;
+        let rise = b.gap - a.gap;
+        -6.0 * t * (1.0 - t) * rise / self.step
+            + (3.0 * t2 - 4.0 * t + 1.0) * a.tangent
+            + (3.0 * t2 - 2.0 * t) * b.tangent
+    }
+
+    /// Patch `p`'s gap [m] and lateral offset η [m] at `at`: [`WheelRailTable::head`]'s first
+    /// two fields alone (the same bits), what decides whether the patch touches.
+    #[inline]
+    pub fn gap_eta(&self, at: (usize, f64), p: usize) -> (f64, f64) {
+        match self.blend(at, p) {
+            Blend::Kept(row, gap) => (gap, row.eta),
+            Blend::Between(a, b, t) => (self.hermite_gap(a, b, t), a.eta + t * (b.eta - a.eta)),
+        }
+    }
+
+    /// A lower bound of patch `p`'s gap at `at` [m] from its two rows alone: the cubic Hermite
+    /// gap lies above the smaller row gap less Δd·(4/27)·(|tan δ_i| + |tan δ_i+1|) (h₀₀ + h₀₁ = 1,
+    /// both ≥ 0, and |h₁₀|, |h₁₁| ≤ 4/27 on [0, 1]); a patch whose bound leaves it open need not
+    /// be interpolated.
+    #[inline]
+    pub fn gap_floor(&self, (i, _): (usize, f64), p: usize) -> f64 {
+        let (a, b) = (&self.rows[i][p], &self.rows[i + 1][p]);
+        a.gap.min(b.gap) - self.step * (4.0 / 27.0) * (a.tangent.abs() + b.tangent.abs())
+    }
+
+    /// Patch `p`'s cos δ [-] at `at`: [`WheelRailTable::head`]'s third field alone (the same
+    /// bits).
+    #[inline]
+    pub fn cos(&self, at: (usize, f64), p: usize) -> f64 {
+        match self.blend(at, p) {
+            Blend::Kept(row, _) => row.trig.1,
+            Blend::Between(a, b, t) => {
+                let tangent = self.hermite_tangent(a, b, t);
+                1.0 / (1.0 + tangent * tangent).sqrt()
             }
         }
     }
 
     /// The fields of patch `p` at `at` beyond [`WheelRailTable::head`]'s that a loaded patch
     /// needs: (sin δ [-], r [m], K [N/m^{3/2}], size [m^{-1/2}], (a, b) [m], Kalker's
-    /// coefficients), computed as [`WheelRailTable::row`] computes them.
+    /// coefficients), computed as [`WheelRailTable::row`] computes them (sin δ from the
+    /// Hermite gap's tan δ, as [`WheelRailTable::head`]'s cos δ; the rest linearly).
     #[inline]
     pub fn rest(&self, at: (usize, f64), p: usize) -> PatchRest {
         match self.blend(at, p) {
             Blend::Kept(row, _) => PatchRest {
                 sin: row.trig.0,
+                cos: row.trig.1,
                 radius: row.radius,
                 stiffness: row.stiffness,
                 size: row.size,
@@ -509,8 +636,11 @@ impl WheelRailTable {
             },
             Blend::Between(a, b, t) => {
                 let lerp = |a: f64, b: f64| a + t * (b - a);
+                let tangent = self.hermite_tangent(a, b, t);
+                let cos = 1.0 / (1.0 + tangent * tangent).sqrt();
                 PatchRest {
-                    sin: lerp(a.trig.0, b.trig.0),
+                    sin: tangent * cos,
+                    cos,
                     radius: lerp(a.radius, b.radius),
                     stiffness: lerp(a.stiffness, b.stiffness),
                     size: lerp(a.size, b.size),
@@ -526,20 +656,26 @@ impl WheelRailTable {
         }
     }
 
-    /// Patch `p` at `at` from [`WheelRailTable::locate`], linearly interpolated between its
-    /// rows ([`WheelRailTable::head`], [`WheelRailTable::rest`] and the contact angle).
+    /// Patch `p` at `at` from [`WheelRailTable::locate`], interpolated between its rows
+    /// ([`WheelRailTable::head`], [`WheelRailTable::rest`] and the contact angle
+    /// δ = atan(tan δ)).
     #[inline]
     pub fn row(&self, at: (usize, f64), p: usize) -> PatchRow {
         let (gap, eta, cos) = self.head(at, p);
         let rest = self.rest(at, p);
+        let tangent = match self.blend(at, p) {
+            Blend::Kept(row, _) => row.tangent,
+            Blend::Between(a, b, t) => self.hermite(a, b, t).1,
+        };
         let angle = match self.blend(at, p) {
             Blend::Kept(row, _) => row.angle,
-            Blend::Between(a, b, t) => a.angle + t * (b.angle - a.angle),
+            Blend::Between(..) => tangent.atan(),
         };
         PatchRow {
             gap,
             angle,
             trig: (rest.sin, cos),
+            tangent,
             radius: rest.radius,
             eta,
             stiffness: rest.stiffness,
@@ -602,8 +738,20 @@ impl PatchRow {
     /// growing at `approach_rate` Δ̇ [m/s].
     #[inline]
     pub fn loaded_on(&self, z: f64, approach_rate: f64, support: Option<&TrackSupport>) -> PatchAt {
+        self.loaded_with(-(z + self.gap), approach_rate, support)
+    }
+
+    /// As [`PatchRow::loaded_on`] for a vertical overlap `overlap` [m] (−(z + h_p), or its share
+    /// of a joined region: [`shared_overlaps`]).
+    #[inline]
+    pub fn loaded_with(
+        &self,
+        overlap: f64,
+        approach_rate: f64,
+        support: Option<&TrackSupport>,
+    ) -> PatchAt {
         let (sin, cos) = self.trig;
-        let approach = -(z + self.gap) * cos;
+        let approach = overlap * cos;
         // The Hertz approach x and the normal force.
         let (x, normal) = if approach <= 0.0 {
             (0.0, 0.0)
@@ -683,6 +831,36 @@ pub(crate) fn rough_cbrt(d: f64) -> f64 {
     f64::from_bits(d.to_bits() / 3 + MAGIC)
 }
 
+/// The depth [m] added to both valleys in the share θ = (D_k + ε)/(D_k + D_k+1 + 2ε) of a
+/// joined region, ε = 1 µm: without it θ has no limit where both valleys vanish (0/0); with it
+/// a zone whose minimum lies on its edge keeps ε/(D + 2ε) of the excess (1 % beside a
+/// neighbour's valley 0.1 mm deep).
+pub const SHARE_FLOOR: f64 = 1.0e-6;
+
+/// The patches' vertical overlaps [m] with neighbouring regions joined (module docs): `overlap`
+/// u_p = −(z_p + h_p) per patch, `gap` h_p per patch, and per pair of neighbours k, k + 1 the
+/// saddle's gap g_S and overlap e = −(z_S + g_S) [m]; the excess e > 0 is shared in proportion
+/// to the valleys' depths D_p = max(0, g_S − h_p), each regularised by [`SHARE_FLOOR`].
+#[inline]
+#[must_use]
+pub fn shared_overlaps(
+    overlap: [f64; PATCHES],
+    gap: [f64; PATCHES],
+    saddles: [(f64, f64); PATCHES - 1],
+) -> [f64; PATCHES] {
+    let mut out = overlap;
+    for (k, &(saddle, excess)) in saddles.iter().enumerate() {
+        if excess > 0.0 && saddle < OPEN_FROM {
+            let (da, db) = ((saddle - gap[k]).max(0.0), (saddle - gap[k + 1]).max(0.0));
+            // Regularised by SHARE_FLOOR so that θ is continuous where both valleys vanish.
+            let theta = (da + SHARE_FLOOR) / (da + db + 2.0 * SHARE_FLOOR);
+            out[k] -= (1.0 - theta) * excess;
+            out[k + 1] -= theta * excess;
+        }
+    }
+    out
+}
+
 /// The smallest gap ζ_w(η − d) − z_r(η) over the wheel points of a zone, and the wheel point
 /// (η_w) where it is; `None` when the zone does not overlap the rail.
 fn smallest_gap(
@@ -755,9 +933,13 @@ mod tests {
             centre[0].radius
         );
         assert!(centre[0].angle.abs() < 0.06);
+        // S1002 on 60E1 1:40 at 1 435/1 360 mm: the single contact's two largest jumps lie on
+        // either side of the taping line (11 mm at η_w 727 mm, 10 mm at 747 mm), so the middle
+        // zone is the tread's inner part, which touches within 0.01 mm of the tread when centred
+        // (the 10 mm jump lies near d = 0); the flange's zone is open.
         assert!(
-            centre[1..].iter().all(|p| p.gap > 3e-4),
-            "flange gaps {:?}",
+            centre[1].gap >= 0.0 && centre[1].gap < 1e-5 && centre[2].gap > 3e-4,
+            "zone gaps {:?}",
             centre.map(|p| p.gap)
         );
         let out = t.rows_at(0.010).unwrap();
@@ -769,6 +951,61 @@ mod tests {
             flank.angle.to_degrees()
         );
         assert!(t.rows_at(0.031).is_none() && t.rows_at(-0.021).is_none());
+    }
+
+    /// Joined regions: a zone whose minimum lies on its edge (its valley 0 deep below the
+    /// split) gives its whole overlap to its neighbour; equal valleys share the excess half and
+    /// half; regions apart keep their overlaps; the shares are continuous as the saddle's
+    /// overlap crosses 0. And on the table: the centred S1002 wheel on 60E1 1:40, whose tread's
+    /// two zones both touch (within 0.01 mm), loads the inner zone with a small share only.
+    #[test]
+    fn joined_regions_are_shared() {
+        let open = (OPEN, 0.0);
+        // Zone 1's minimum on its edge: h₁ = g_S.
+        let u = shared_overlaps(
+            [1e-4, 4e-5, -1e-3, -1e-3],
+            [-1e-4, -4e-5, 0.0, 0.0],
+            [(-4e-5, 4e-5), open, open],
+        );
+        // θ = (6e-5 + ε)/(6e-5 + 2ε): zone 1 keeps ε/(6e-5 + 2ε) of the excess 4e-5.
+        let keep = 4e-5 * SHARE_FLOOR / (6e-5 + 2.0 * SHARE_FLOOR);
+        assert!(
+            (u[0] - (1e-4 - keep)).abs() < 1e-15 && (u[1] - keep).abs() < 1e-15,
+            "{u:?}"
+        );
+        // Equal valleys 2e-5 deep, the saddle overlapped by 3e-5.
+        let u = shared_overlaps(
+            [5e-5, 5e-5, 0.0, 0.0],
+            [-5e-5, -5e-5, 0.0, 0.0],
+            [(-3e-5, 3e-5), open, open],
+        );
+        assert!(
+            (u[0] - 3.5e-5).abs() < 1e-18 && (u[1] - 3.5e-5).abs() < 1e-18,
+            "{u:?}"
+        );
+        // Apart: the saddle open.
+        let apart = [5e-5, 1e-5, 0.0, 0.0];
+        let kept = shared_overlaps(apart, [-5e-5, -1e-5, 0.0, 0.0], [(2e-5, -2e-5), open, open]);
+        assert_eq!(kept.map(f64::to_bits), apart.map(f64::to_bits));
+        let near = shared_overlaps(apart, [-5e-5, -1e-5, 0.0, 0.0], [(2e-5, 1e-12), open, open]);
+        assert!((near[0] - apart[0]).abs() < 1e-11 && (near[1] - apart[1]).abs() < 1e-11);
+        // The centred wheel: both tread zones overlap under its load, the inner one takes a
+        // small share of the joined region.
+        let t = table();
+        let at = t.locate(0.0).unwrap();
+        let rows = t.rows_at(0.0).unwrap();
+        let z = -8e-5; // the axle lowered by a loaded tread's overlap
+        let overlap = rows.map(|r| -(z + r.gap));
+        let saddles: [(f64, f64); PATCHES - 1] = std::array::from_fn(|k| {
+            let (g, _) = t.saddle(at, k);
+            (g, -(z + g))
+        });
+        let u = shared_overlaps(overlap, rows.map(|r| r.gap), saddles);
+        assert!(overlap[1] > 7e-5, "{overlap:?}");
+        assert!(
+            u[1] < 0.2 * u[0] && u[0] > 7e-5,
+            "shared {u:?} of {overlap:?}"
+        );
     }
 
     /// The rough cube root is within 4 % over the range of the series solve (D from 1e-9 to

@@ -184,21 +184,23 @@ fn static_element_forces_match_appendix_a() {
                 "laden {w} {stack} {laden}"
             );
         }
-        // The guides and lateral stops are open.
+        // The lateral stops are open.
+        assert!(f(&format!("lateral stop {w}")).abs() < 1e-6, "{w}");
+        // The pusher carries the Lenoir link's horizontal component tan 21° × the tare spring
+        // on the link ([P] §2.2 eq. 1; A.4 prints 9.6 kN): it does not relax as the axlebox
+        // moves. Over the guide's 4 mm clearance the primary shear springs take
+        // 4 × 1 024 kN/m × 4 mm = 16.4 kN of a wheelset's 2 × 9.6 kN, so the guides close and
+        // carry the rest, about 1.4 kN each.
+        let (pusher, tare) = (f(&format!("pusher {w}")), f(&format!("tare {w} end")));
         assert!(
-            f(&format!("guide {w}")).abs() < 1e-6 && f(&format!("lateral stop {w}")).abs() < 1e-6,
-            "{w}"
+            (pusher - 21f64.to_radians().tan() * tare).abs() < 1e-6 * tare
+                && (pusher / 9.6e3 - 1.0).abs() < 0.01,
+            "pusher {w} {pusher} vs tan 21° × {tare}"
         );
+        let guide = f(&format!("guide {w}"));
+        assert!(guide > 1.0e3 && guide < 1.8e3, "guide {w} {guide}");
     }
-    // With the longitudinal displacements solved, a pusher's preload is balanced by the primary
-    // shear springs alone (2 × 1 024 kN/m per axlebox against 60 000 kN/m): the axlebox moves
-    // 0.155 mm towards the bogie centre and the pusher keeps about 0.3 kN of its 9.6 kN. The
-    // time-domain run starts from this state, and the Lenoir friction's normal force is
-    // 9.6 kN plus the links' changes from it (not from the 9.6 kN of the assembled pusher).
     let (_, solved) = load("shimms-y21.toml", &VehicleOptions::default(), crate_statics);
-    let pusher = solved.signal(&v, "pusher 1L");
-    eprintln!("  pusher 1L with x solved: {:.3} kN", pusher / 1e3);
-    assert!(pusher > 100.0 && pusher < 1e3, "{pusher}");
     // Every pusher pushes its axlebox towards its bogie's centre (x = ±3.5 m): the sign of each
     // pusher's clearance side.
     let x = |name: &str| {
@@ -218,7 +220,8 @@ fn static_element_forces_match_appendix_a() {
     ] {
         let dx = x(ws) - x(frame);
         eprintln!("  {ws} x relative to {frame}: {:+.4} mm", dx * 1e3);
-        assert!(dx * towards > 1e-4, "{ws}: {dx}");
+        // Past the guide's 4 mm clearance, by the guide's 1.4 kN over 60 000 kN/m.
+        assert!(dx * towards > 4.0e-3 && dx * towards < 4.1e-3, "{ws}: {dx}");
     }
     // Secondary: the sprung weight per bogie (61 860 kg × g / 2 = 303.4 kN) on two side bearers
     // at their 16 kN preload and the pivot at 271.4 kN.
@@ -261,6 +264,7 @@ fn check_lenoir_failure_w4r(solver: Solver) {
             "friction 4R guide z",
             "friction 4R pusher y",
             "friction 4R pusher z",
+            "pusher 4R",
             "tare 4R end"
         ]
     );
@@ -448,7 +452,7 @@ fn pair_has_the_assessed_wagon_trailing() {
         ..VehicleOptions::default()
     };
     let (v2, s2) = load("shimms-y21-pair.toml", &options, crate_statics);
-    assert_eq!(v2.removed.len(), 5);
+    assert_eq!(v2.removed.len(), 6);
     assert!(
         v2.removed.iter().all(|n| !n.starts_with("lead")),
         "{:?}",

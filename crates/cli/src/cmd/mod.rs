@@ -15,6 +15,7 @@ pub(crate) mod nadal;
 pub(crate) mod rsm;
 pub(crate) mod scale;
 pub(crate) mod simulate;
+pub(crate) mod simulate_steady;
 pub(crate) mod spectrum;
 pub(crate) mod stability;
 pub(crate) mod study;

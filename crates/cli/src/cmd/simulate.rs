@@ -36,6 +36,8 @@ pub(crate) struct SimulateArgs {
 enum SimulateCommand {
     /// Static wheel loads on straight level track (friction unloaded).
     Static(StaticArgs),
+    /// Quasi-static curving: the equilibrium in a constant curve, every friction element sticking.
+    Steady(Box<crate::cmd::simulate_steady::SteadyArgs>),
 }
 
 /// What changes a vehicle file's wagon (shared by `simulate` and `simulate static`).
@@ -150,12 +152,17 @@ struct RunArgs {
     /// Print JSON instead of a summary line.
     #[arg(long)]
     json: bool,
+    /// Friction elements: `coulomb` (limit μN, sliders slip) or `stick` (every element sticks
+    /// from the static state, as `simulate steady` solves).
+    #[arg(long, value_name = "LAW", default_value = "coulomb", value_parser = ["coulomb", "stick"])]
+    friction: String,
 }
 
 /// Run `raildyn simulate`.
 pub(crate) fn run(args: &SimulateArgs) -> Result<String> {
     match &args.command {
         Some(SimulateCommand::Static(a)) => static_command(a),
+        Some(SimulateCommand::Steady(a)) => crate::cmd::simulate_steady::run(a),
         None => run_command(&args.run),
     }
 }
@@ -223,11 +230,29 @@ fn static_command(a: &StaticArgs) -> Result<String> {
         for (name, q) in names.iter().zip(&loads) {
             wheels.insert(name.clone(), json!({ "q": q }));
         }
+        // Every element's force on its `from` body at rest (that body's frame: x forward,
+        // y left, z up) [N]; a friction element's normal force N too.
+        let mut elements = Map::new();
+        for ((e, f), normal) in v
+            .model
+            .elements()
+            .iter()
+            .zip(&statics.element_forces)
+            .zip(&statics.friction_normals)
+        {
+            let mut entry = Map::new();
+            entry.insert("force_n".to_owned(), json!(f));
+            if let Some(n) = normal {
+                entry.insert("normal_n".to_owned(), json!(n));
+            }
+            elements.insert(e.name.clone(), Value::Object(entry));
+        }
         return Ok(format!(
             "{}\n",
             serde_json::to_string_pretty(&json!({
                 "total_mass": v.model.total_mass(),
                 "wheels": Value::Object(wheels),
+                "elements": Value::Object(elements),
             }))?
         ));
     }
@@ -308,6 +333,9 @@ fn run_command(a: &RunArgs) -> Result<String> {
         .as_ref()
         .ok_or_else(|| anyhow!("--output: a forces file is needed"))?;
     let statics = static_equilibrium(&mut v.model)?;
+    if a.friction == "stick" {
+        v.model.set_friction_stick(true);
+    }
     // The vehicle's reference point runs so that every body stays on the layout.
     let (start, end) = layout.range();
     let Some(Travel {

@@ -1,6 +1,6 @@
 //! `raildyn hunting` and `raildyn simulate --speed-ramp-kmh` (issue 17): the JSON keys scripts
 //! read, and the verdicts on the Manchester coach (S1002/60E1), whose front bogie settles into a
-//! limit cycle from about 212 km/h (README).
+//! limit cycle from about 198 km/h (README).
 
 use crate::common::{fixture, json, num, raildyn};
 

@@ -163,3 +163,85 @@ fn bad_input_is_named() {
     );
     std::fs::remove_file(&out).ok();
 }
+
+/// `simulate steady --json`: the contract's keys, the assessed wagon's eight wheels and four
+/// wheelsets, ΣY and ΣQ the sums over its wheels; an `--at-m` off the constant curve is refused
+/// naming the option.
+#[test]
+fn steady_curving_keys_and_a_bad_distance() {
+    let vehicle = fixture("wagons/shimms-y21.toml");
+    let layout = fixture("track/freight-curve-r601.toml");
+    let args = |at: &'static str| {
+        vec![
+            "simulate".to_owned(),
+            "steady".to_owned(),
+            "--vehicle".to_owned(),
+            path(&vehicle).to_owned(),
+            "--layout".to_owned(),
+            path(&layout).to_owned(),
+            "--speed-kmh".to_owned(),
+            "90".to_owned(),
+            "--at-m".to_owned(),
+            at.to_owned(),
+            "--json".to_owned(),
+        ]
+    };
+    let good = args("350");
+    let v = json(&good.iter().map(String::as_str).collect::<Vec<_>>());
+    let mut keys: Vec<&str> = v
+        .as_object()
+        .expect("object")
+        .keys()
+        .map(String::as_str)
+        .collect();
+    keys.sort_unstable();
+    assert_eq!(
+        keys,
+        [
+            "friction",
+            "iterations",
+            "residual",
+            "sum_q",
+            "sum_y",
+            "wheels",
+            "wheelsets"
+        ]
+    );
+    assert_eq!(v["friction"], "stick");
+    let wheels = v["wheels"].as_object().expect("wheels");
+    assert_eq!(wheels.len(), 8);
+    let (mut sum_y, mut sum_q) = (0.0, 0.0);
+    for (name, w) in wheels {
+        let mut k: Vec<&str> = w
+            .as_object()
+            .expect("wheel")
+            .keys()
+            .map(String::as_str)
+            .collect();
+        k.sort_unstable();
+        assert_eq!(k, ["q", "y", "y_over_q"], "{name}");
+        sum_y += num(&w["y"]);
+        sum_q += num(&w["q"]);
+    }
+    assert!((sum_y - num(&v["sum_y"])).abs() < 1e-6 * num(&v["sum_q"]));
+    assert!((sum_q - num(&v["sum_q"])).abs() < 1e-6 * num(&v["sum_q"]));
+    let wheelsets = v["wheelsets"].as_object().expect("wheelsets");
+    assert_eq!(wheelsets.len(), 4);
+    for w in wheelsets.values() {
+        let mut k: Vec<&str> = w
+            .as_object()
+            .expect("wheelset")
+            .keys()
+            .map(String::as_str)
+            .collect();
+        k.sort_unstable();
+        assert_eq!(k, ["angle_of_attack_mrad", "lateral_mm", "yaw_mrad"]);
+    }
+    // 150 m is in the entry transition: refused, naming --at-m.
+    let bad = args("150");
+    let out = raildyn(&bad.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("--at-m"), "{stderr}");
+    assert!(stderr.contains("not constant"), "{stderr}");
+}

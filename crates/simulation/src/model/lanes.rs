@@ -334,6 +334,10 @@ enum Kind {
         /// Solid stiffness [N/m] and travel [m] (+∞ travel: no solid).
         solid_stiffness: Lanes,
         solid_travel: Lanes,
+        /// A linked stop's load links (absolute signals: references 0), empty for plain stops.
+        links: Vec<Link>,
+        /// A linked stop's deflection along its axis at rest [m] ([`Batches::set_rest`]).
+        rest: Lanes,
     },
     Friction {
         axes: [usize; 2],
@@ -369,11 +373,12 @@ struct Link {
     reference: Lanes,
 }
 
-/// The batches of a model: the elements before the friction elements (whose loads read their
-/// signals), then the friction elements.
+/// The batches of a model: the plain elements, the linked stops (whose preloads read the plain
+/// elements' signals), then the friction elements (whose loads read both).
 #[derive(Debug, Clone, Default)]
 pub(super) struct Batches {
     pub(super) before: Vec<Batch>,
+    pub(super) linked: Vec<Batch>,
     pub(super) friction: Vec<Batch>,
 }
 
@@ -385,6 +390,7 @@ type Key = (u8, usize, usize, usize, usize);
 fn key(fast: &Fast, pair: usize) -> Option<Key> {
     match *fast {
         Fast::Shear { .. } => Some((0, 0, 0, 0, pair)),
+        Fast::Stop { axis, links, .. } if links.0 != links.1 => Some((4, axis, 0, 0, pair)),
         Fast::Stop { axis, .. } => Some((1, axis, 0, 0, pair)),
         Fast::Friction { axes, n, .. } => Some((2, n, axes[0], axes[1], pair)),
         Fast::Spring { .. } => Some((3, 0, 0, 0, pair)),
@@ -411,6 +417,8 @@ impl Batches {
                 let batch = Batch::new(compiled, links, chunk);
                 if key.0 == 2 {
                     out.friction.push(batch);
+                } else if key.0 == 4 {
+                    out.linked.push(batch);
                 } else {
                     out.before.push(batch);
                 }
@@ -455,6 +463,17 @@ impl Batches {
 }
 
 impl Batches {
+    /// Every linked stop's deflection at rest from the bodies' displacements `pos` (a state's
+    /// first block), with the relative frames of the last evaluation in `ws`.
+    pub(super) fn set_rest(&mut self, pos: &[f64], ws: &Workspace) {
+        for b in &mut self.linked {
+            let delta = deflection_at(Portable, b, pos, ws);
+            if let Kind::Stop { axis, rest, .. } = &mut b.kind {
+                *rest = delta[*axis];
+            }
+        }
+    }
+
     /// Every friction batch's link references set from the elements' static signals `signals`
     /// [N] (one per element).
     pub(super) fn set_references(&mut self, signals: &[f64]) {
@@ -512,6 +531,12 @@ impl Batch {
                     } => (clearance, stiffness, preload, smoothing, solid),
                     _ => unreachable!("a batch holds one kind"),
                 };
+                let links_of = |l: usize| match lane(l).fast {
+                    Fast::Stop {
+                        links: (from, to), ..
+                    } => &all_links[from..to],
+                    _ => unreachable!("a batch holds one kind"),
+                };
                 Kind::Stop {
                     axis,
                     low: std::array::from_fn(|l| -get(l).0.0),
@@ -521,6 +546,8 @@ impl Batch {
                     smoothing: std::array::from_fn(|l| get(l).3),
                     solid_stiffness: std::array::from_fn(|l| get(l).4.map_or(0.0, |s| s.0)),
                     solid_travel: std::array::from_fn(|l| get(l).4.map_or(f64::INFINITY, |s| s.1)),
+                    links: links_by_lane(&links_of),
+                    rest: [0.0; LANES],
                 }
             }
             Fast::Friction { axes, n, .. } => {
@@ -540,26 +567,10 @@ impl Batch {
                     friction: std::array::from_fn(|l| get(l).0),
                     normal: std::array::from_fn(|l| get(l).1),
                     stick: std::array::from_fn(|l| get(l).2),
-                    links: {
-                        let of = |l: usize| {
-                            let (from, to) = get(l).3;
-                            &all_links[from..to]
-                        };
-                        let most = (0..LANES).map(|l| of(l).len()).max().unwrap_or(0);
-                        (0..most)
-                            .map(|m| {
-                                let at = |l: usize| of(l).get(m).copied();
-                                Link {
-                                    k: std::array::from_fn(|l| at(l).map_or(0, |x| x.0)),
-                                    c: std::array::from_fn(|l| at(l).map_or(0.0, |x| x.1)),
-                                    has: std::array::from_fn(|l| {
-                                        if at(l).is_some() { 1.0 } else { 0.0 }
-                                    }),
-                                    reference: [0.0; LANES],
-                                }
-                            })
-                            .collect()
-                    },
+                    links: links_by_lane(&|l: usize| {
+                        let (from, to) = get(l).3;
+                        &all_links[from..to]
+                    }),
                     // Set by `Batches::new`.
                     offset: [0; LANES],
                     contiguous: false,
@@ -600,6 +611,22 @@ impl Batch {
             kind,
         }
     }
+}
+
+/// The load links of a batch's lanes (`of(l)`: lane l's links), link by link (references 0).
+fn links_by_lane<'a>(of: &dyn Fn(usize) -> &'a [(usize, f64)]) -> Vec<Link> {
+    let most = (0..LANES).map(|l| of(l).len()).max().unwrap_or(0);
+    (0..most)
+        .map(|m| {
+            let at = |l: usize| of(l).get(m).copied();
+            Link {
+                k: std::array::from_fn(|l| at(l).map_or(0, |x| x.0)),
+                c: std::array::from_fn(|l| at(l).map_or(0.0, |x| x.1)),
+                has: std::array::from_fn(|l| if at(l).is_some() { 1.0 } else { 0.0 }),
+                reference: [0.0; LANES],
+            }
+        })
+        .collect()
 }
 
 /// A stop's force magnitude at a penetration `p` [m] beyond its clearance (negative while open),
@@ -888,6 +915,10 @@ impl Model {
         links: &[Link],
         signals: &[f64],
     ) -> Q::V {
+        if self.friction_stick {
+            // Every element sticks: no limit.
+            return q.splat(f64::INFINITY);
+        }
         let zero = q.splat(0.0);
         let mut sum = q.splat(-0.0);
         for link in links {
@@ -1011,7 +1042,10 @@ impl Model {
     #[inline(always)]
     fn all_batches<Q: Quad>(&self, q: Q, slider: &[f64], statics: bool, ws: &mut Workspace) {
         for b in &self.batches.before {
-            self.batch(q, b, slider, ws);
+            self.batch(q, b, slider, false, ws);
+        }
+        for b in &self.batches.linked {
+            self.batch(q, b, slider, statics, ws);
         }
         if statics {
             for b in &self.batches.friction {
@@ -1021,7 +1055,7 @@ impl Model {
             }
         } else {
             for b in &self.batches.friction {
-                self.batch(q, b, slider, ws);
+                self.batch(q, b, slider, false, ws);
             }
         }
     }
@@ -1029,7 +1063,7 @@ impl Model {
     /// One batch: the deflection, the kind's law, the forces and moments on both bodies.
     #[inline(always)]
     #[allow(clippy::too_many_lines)]
-    fn batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], ws: &mut Workspace) {
+    fn batch<Q: Quad>(&self, q: Q, b: &Batch, slider: &[f64], statics: bool, ws: &mut Workspace) {
         // (No closure calls the vector operations: a closure is compiled without the target
         // features of the function it is written in, and could not inline them.)
         let zero = q.splat(0.0);
@@ -1083,12 +1117,41 @@ impl Model {
                 smoothing,
                 solid_stiffness,
                 solid_travel,
+                links,
+                rest,
             } => {
                 let d = delta[*axis];
-                let (k, f0, w) = (q.load(*stiffness), q.load(*preload), q.load(*smoothing));
+                let (k, w) = (q.load(*stiffness), q.load(*smoothing));
                 let (k2, t2) = (q.load(*solid_stiffness), q.load(*solid_travel));
-                let positive = stop_force(q, q.sub(d, q.load(*high)), k, f0, w, k2, t2);
-                let negative = stop_force(q, q.sub(q.load(*low), d), k, f0, w, k2, t2);
+                let (positive, negative) = if links.is_empty() {
+                    let f0 = q.load(*preload);
+                    (
+                        stop_force(q, q.sub(d, q.load(*high)), k, f0, w, k2, t2),
+                        stop_force(q, q.sub(q.load(*low), d), k, f0, w, k2, t2),
+                    )
+                } else {
+                    // A linked stop: preload F₀ + Σ c_k·F_k, penetration from the rest
+                    // deflection (0 in the statics) on its one side (`ElementKind::Bumpstop`).
+                    let mut f0 = q.load(*preload);
+                    for link in links {
+                        let signal = q.load(std::array::from_fn(|l| ws.signals[link.k[l]]));
+                        let term = q.add(f0, q.mul(q.load(link.c), signal));
+                        f0 = q.select(q.lt(zero, q.load(link.has)), term, f0);
+                    }
+                    let p = if statics {
+                        zero
+                    } else {
+                        q.sub(d, q.load(*rest))
+                    };
+                    let infinity = q.splat(f64::INFINITY);
+                    let on_high = q.lt(q.load(*high), infinity);
+                    let pushed = stop_force(q, p, k, f0, w, k2, t2);
+                    let pulled = stop_force(q, q.neg(p), k, f0, w, k2, t2);
+                    (
+                        q.select(on_high, pushed, zero),
+                        q.select(on_high, zero, pulled),
+                    )
+                };
                 let mut f = [zero; 3];
                 f[*axis] = q.sub(positive, negative);
                 (f, q.add(positive, negative), None, Some(f[*axis]))
@@ -1189,6 +1252,12 @@ impl Model {
                 }
             }
             None => {}
+        }
+        if let Some(record) = ws.element_forces.as_mut() {
+            let f = [q.store(force[0]), q.store(force[1]), q.store(force[2])];
+            for l in 0..b.count {
+                record[b.k[l]] = [f[0][l], f[1][l], f[2][l]];
+            }
         }
         // An open stop or an unloaded friction element (its value exactly 0) adds nothing; a
         // batch of them, nothing to compute. The lanes that add: used and not idle.

@@ -4,12 +4,14 @@
 //! 1. wheelset by wheelset, left wheel then right (scalars): the rails under the wheelset (from
 //!    the frames' pass, [`Model::element_forces`]), the wheel's displacement
 //!    d = s·(y + r₀·φ − y_rail) against its rail, each patch's gap, η and cos δ at d
-//!    ([`WheelRailTable::head`]) and its approach Δ = −(z + h_p)·cos δ; the patches that touch
-//!    (Δ > 0, or NaN, which then propagates) are queued with what their force needs (the rest of
-//!    the table's row, [`WheelRailTable::row`]: the fields of [`WheelRailTable::rows_at`]);
+//!    ([`WheelRailTable::head`]), its vertical overlap u = −(z + h_p), the overlaps of regions
+//!    joined across a split shared ([`shared_overlaps`], with the saddles of
+//!    [`WheelRailTable::saddle`]) and the approach Δ = u·cos δ; the patches that touch (Δ > 0,
+//!    or NaN, which then propagates) are queued with what their force needs (the rest of the
+//!    table's row, [`WheelRailTable::row`]: the fields of [`WheelRailTable::rows_at`]);
 //! 2. the queued patches four at a time ([`Quad`]: 256-bit vectors where the machine has AVX2 and `RAILDYN_SIMD` allows it (`raildyn-simd`),
 //!    four scalars otherwise): the normal force and the patch at that load
-//!    ([`PatchRow::loaded_on`]: Halley's iteration with a lane's steps stopped once it has
+//!    ([`PatchRow::loaded_with`]: Halley's iteration with a lane's steps stopped once it has
 //!    converged), the creepages, the creep law (Kalker and Shen–Hedrick–Elkins in the lanes,
 //!    Polach lane by lane through [`CreepModel::forces`]), and the force on the wheel with its
 //!    moment about the wheelset's centre;
@@ -22,14 +24,26 @@
 //!
 //! [`WheelRailTable::rows_at`]: crate::wheel_rail::WheelRailTable::rows_at
 //! [`WheelRailTable::head`]: crate::wheel_rail::WheelRailTable::head
+//! [`WheelRailTable::saddle`]: crate::wheel_rail::WheelRailTable::saddle
 //! [`WheelRailTable::row`]: crate::wheel_rail::WheelRailTable::row
-//! [`PatchRow::loaded_on`]: crate::wheel_rail::PatchRow::loaded_on
+//! [`PatchRow::loaded_with`]: crate::wheel_rail::PatchRow::loaded_with
 //! [`CreepModel::forces`]: crate::creep::CreepModel::forces
 
 use super::lanes::{LANES, Lanes, Portable, Quad};
 use super::{DOF, Model, TrackInput, WheelForces, Workspace};
 use crate::error::{Result, SimulationError};
-use crate::wheel_rail::{PATCHES, PatchAt, SERIES_ITERATIONS, rough_cbrt};
+use crate::wheel_rail::{PATCHES, PatchAt, SERIES_ITERATIONS, rough_cbrt, shared_overlaps};
+
+/// A patch's approach rate [m/s] scaled as its overlap where a joined region is shared: `rate`
+/// times `shared`/`overlap` when the share is smaller (module docs of `wheel_rail`).
+#[inline]
+pub(super) fn share_rate(rate: f64, shared: f64, overlap: f64) -> f64 {
+    if shared < overlap {
+        rate * (shared / overlap)
+    } else {
+        rate
+    }
+}
 use raildyn_contact::creep::CreepLaw;
 
 /// Where a patch's inputs are in a [`Queued`] group.
@@ -225,24 +239,63 @@ impl Model {
                         d * 1e3
                     ),
                 })?;
+                // The fields that decide whether a patch is loaded first (the others only for
+                // a loaded one): the overlaps, joined regions shared (`shared_overlaps`).
+                // A patch whose gap's lower bound leaves it open (above the highest place the
+                // wheel reaches, |roll| at the flange's η bounded by 2 m) is not interpolated
+                // unless a saddle beside it can overlap (its gap below that place): its overlap
+                // is then taken from the bound, ≤ 0, and no region joins it — the result of
+                // the full evaluation, bit for bit.
+                let reach = -(q[2] - z_rail) + 2.0 * q[3].abs();
+                let saddle_at: [(f64, f64); PATCHES - 1] =
+                    std::array::from_fn(|k| table.saddle(at, k));
+                let near = |k: usize| saddle_at[k].0 < reach;
+                let heads: [(f64, f64); PATCHES] = std::array::from_fn(|p| {
+                    let floor = table.gap_floor(at, p);
+                    let joined = (p > 0 && near(p - 1)) || (p + 1 < PATCHES && near(p));
+                    if floor > reach && !joined {
+                        (floor, f64::NAN)
+                    } else {
+                        table.gap_eta(at, p)
+                    }
+                });
+                let overlap: [f64; PATCHES] = std::array::from_fn(|p| {
+                    let (gap, eta) = heads[p];
+                    if eta.is_nan() {
+                        -(gap - reach)
+                    } else {
+                        -((q[2] + side * q[3] * eta - z_rail) + gap)
+                    }
+                });
+                let saddles: [(f64, f64); PATCHES - 1] = std::array::from_fn(|k| {
+                    let (gap, eta) = saddle_at[k];
+                    if near(k) {
+                        (gap, -((q[2] + side * q[3] * eta - z_rail) + gap))
+                    } else {
+                        (gap, f64::NEG_INFINITY)
+                    }
+                });
+                let shared = shared_overlaps(overlap, heads.map(|h| h.0), saddles);
                 for p in 0..PATCHES {
-                    // The fields that decide whether the patch is loaded first; the others
-                    // only for a loaded one.
-                    let (gap, eta, cos) = table.head(at, p);
-                    let z = q[2] + side * q[3] * eta - z_rail;
-                    let approach = -(z + gap) * cos;
-                    // `PatchRow::loaded_on`: no force unless Δ > 0 (a NaN goes on).
-                    if approach <= 0.0 {
+                    // `PatchRow::loaded_with`: no force unless Δ = u·cos δ > 0, i.e. u > 0
+                    // (cos δ > 0; a NaN goes on).
+                    if shared[p] <= 0.0 {
                         ws.contact.slots[w][wheel][p] = OPEN;
                         continue;
                     }
+                    let eta = heads[p].1;
                     let row = table.rest(at, p);
+                    let cos = row.cos;
+                    let approach = shared[p] * cos;
                     let sin = row.sin;
                     // The wheel's velocity relative to the rail at the patch, across (y) and
-                    // up (z); the approach rate along the normal n = (0, −s·sin δ, cos δ): −v·n.
+                    // up (z); the approach rate along the normal n = (0, −s·sin δ, cos δ): −v·n,
+                    // with the lateral rate of d = s·(y + r₀·φ − y_rail) (ẏ + r₀·φ̇ − ẏ_rail),
+                    // scaled as the overlap where a joined region is shared.
                     let lateral = dq[1] + dq[3] * row.radius - dy_rail - v * q[5];
                     let vertical = dq[2] + side * dq[3] * eta - dz_rail;
-                    let approach_rate = side * sin * (dq[1] - dy_rail) - cos * vertical;
+                    let rate = side * sin * (dq[1] + r0 * dq[3] - dy_rail) - cos * vertical;
+                    let approach_rate = share_rate(rate, shared[p], overlap[p]);
                     let values = [
                         approach,
                         approach_rate,
@@ -636,14 +689,21 @@ mod tests {
             let (dz_rail, dy_rail) = (v * rails.slope[iz], v * rails.slope[iy]);
             let d = side * (q[1] + r0 * q[3] - y_rail);
             let rows = table.rows_at(d)?;
+            let located = table.locate(d)?;
+            let overlap = rows.map(|row| -((q[2] + side * q[3] * row.eta - z_rail) + row.gap));
+            let saddles: [(f64, f64); PATCHES - 1] = std::array::from_fn(|k| {
+                let (gap, eta) = table.saddle(located, k);
+                (gap, -((q[2] + side * q[3] * eta - z_rail) + gap))
+            });
+            let shared = shared_overlaps(overlap, rows.map(|r| r.gap), saddles);
             let mut wheel = WheelForces::default();
             for (p, row) in rows.iter().enumerate() {
-                let z = q[2] + side * q[3] * row.eta - z_rail;
                 let (sin, cos) = row.trig;
                 let lateral = dq[1] + dq[3] * row.radius - dy_rail - v * q[5];
                 let vertical = dq[2] + side * dq[3] * row.eta - dz_rail;
-                let approach_rate = side * sin * (dq[1] - dy_rail) - cos * vertical;
-                let at = row.loaded_on(z, approach_rate, model.contact.support.as_ref());
+                let rate = side * sin * (dq[1] + r0 * dq[3] - dy_rail) - cos * vertical;
+                let approach_rate = share_rate(rate, shared[p], overlap[p]);
+                let at = row.loaded_with(shared[p], approach_rate, model.contact.support.as_ref());
                 wheel.normal[p] = at.normal;
                 if at.normal <= 0.0 {
                     continue;
