@@ -161,11 +161,26 @@ pub struct Steady {
     /// The equilibrium's stability: the eigenvalues of the linearisation of [`Model::rates`]
     /// about it (module docs, # Stability).
     pub stability: Stability,
+    /// The friction elements whose stuck force exceeds their Coulomb limit μN at the solution
+    /// (in the order of the model's elements): friction that can slide would not hold this
+    /// state (a VAMPIRE-like quasi-static run lets them slide).
+    pub overloaded: Vec<Overloaded>,
     /// Whether an anchor element restrains the whole vehicle's longitudinal position.
     pub anchored: bool,
     /// Acceleration a of the frames [m/s²] for a vehicle without an anchor (module docs; −: a
     /// deceleration); 0 with one.
     pub longitudinal_acceleration: f64,
+}
+
+/// A stuck friction element carrying more than its Coulomb limit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Overloaded {
+    /// The element's name (as in the vehicle file).
+    pub name: String,
+    /// The size of its force [N].
+    pub force: f64,
+    /// Its limit μN at the solution [N].
+    pub limit: f64,
 }
 
 /// The stability of a steady solution: the eigenvalues λ of J = ∂f/∂x of [`Model::rates`] about
@@ -553,8 +568,32 @@ pub fn steady_curving(
         })
         .collect();
     let wheels = ws.wheels.clone();
+    // The stuck friction elements that carry more than μN: a state that friction able to
+    // slide could not hold.
+    let forces =
+        model.element_forces_at(&ideal(&geometry, speed), distance, &state, false, &mut ws)?;
+    let normals = model.friction_normals(&ws);
+    let overloaded = model
+        .elements()
+        .iter()
+        .zip(&forces)
+        .zip(&normals)
+        .filter_map(|((e, f), normal)| match (&e.kind, normal) {
+            (ElementKind::Friction { friction, .. }, Some(n)) => {
+                let force = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+                let limit = friction * n;
+                (force > limit).then(|| Overloaded {
+                    name: e.name.clone(),
+                    force,
+                    limit,
+                })
+            }
+            _ => None,
+        })
+        .collect();
     let stability = stability(model, &geometry, distance, &state, speed)?;
     Ok(Steady {
+        overloaded,
         wheels,
         stability,
         state,
@@ -952,6 +991,13 @@ mod tests {
         // the branch through the static state folds before the curve, and the solution past
         // the fold is an unstable equilibrium.
         assert!(steady.folded);
+        // Stuck, the friction holds far more than μN somewhere (the bogies' yaw against the
+        // body): not a state that sliding friction could hold.
+        assert!(
+            steady.overloaded.iter().any(|o| o.force > 2.0 * o.limit),
+            "{:?}",
+            steady.overloaded
+        );
         assert!(!steady.stability.stable, "{:?}", steady.stability);
     }
 

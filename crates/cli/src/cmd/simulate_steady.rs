@@ -100,6 +100,11 @@ pub(crate) fn run(a: &SteadyArgs) -> Result<String> {
                 "wheels": Value::Object(per_wheel),
                 "wheelsets": Value::Object(per_wheelset),
                 "friction": "stick",
+                "overloaded_friction": steady
+                    .overloaded
+                    .iter()
+                    .map(|o| json!({ "name": o.name, "force_n": o.force, "limit_n": o.limit }))
+                    .collect::<Vec<_>>(),
                 "iterations": steady.iterations,
                 "residual": steady.residual,
             }))?
@@ -148,6 +153,24 @@ pub(crate) fn run(a: &SteadyArgs) -> Result<String> {
             )
         }
     );
+    if let Some(worst) = steady
+        .overloaded
+        .iter()
+        .max_by(|a, b| (a.force - a.limit).total_cmp(&(b.force - b.limit)))
+    {
+        // Inserted before the table's blank line.
+        let at = out.find("\n\nwheel ").unwrap_or(out.len());
+        out.insert_str(
+            at,
+            &format!(
+                "\n{} of the friction elements carry more than μN stuck (most: {}, {} kN against μN = {} kN): friction that can slide would not hold this state",
+                steady.overloaded.len(),
+                worst.name,
+                significant(worst.force / 1e3),
+                significant(worst.limit / 1e3)
+            ),
+        );
+    }
     for (k, name) in names.iter().enumerate() {
         out += &format!(
             "{name:<8} {:>9}  {:>9}  {:>9}\n",

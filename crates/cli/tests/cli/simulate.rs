@@ -200,6 +200,7 @@ fn steady_curving_keys_and_a_bad_distance() {
         [
             "friction",
             "iterations",
+            "overloaded_friction",
             "residual",
             "sum_q",
             "sum_y",
@@ -208,6 +209,13 @@ fn steady_curving_keys_and_a_bad_distance() {
         ]
     );
     assert_eq!(v["friction"], "stick");
+    for o in v["overloaded_friction"]
+        .as_array()
+        .expect("overloaded_friction")
+    {
+        assert!(o["name"].is_string());
+        assert!(num(&o["force_n"]) > num(&o["limit_n"]));
+    }
     let wheels = v["wheels"].as_object().expect("wheels");
     assert_eq!(wheels.len(), 8);
     let (mut sum_y, mut sum_q) = (0.0, 0.0);
