@@ -605,19 +605,6 @@ impl WheelRailTable {
         a.gap.min(b.gap) - self.step * (4.0 / 27.0) * (a.tangent.abs() + b.tangent.abs())
     }
 
-    /// Patch `p`'s cos δ [-] at `at`: [`WheelRailTable::head`]'s third field alone (the same
-    /// bits).
-    #[inline]
-    pub fn cos(&self, at: (usize, f64), p: usize) -> f64 {
-        match self.blend(at, p) {
-            Blend::Kept(row, _) => row.trig.1,
-            Blend::Between(a, b, t) => {
-                let tangent = self.hermite_tangent(a, b, t);
-                1.0 / (1.0 + tangent * tangent).sqrt()
-            }
-        }
-    }
-
     /// The fields of patch `p` at `at` beyond [`WheelRailTable::head`]'s that a loaded patch
     /// needs: (sin δ [-], r [m], K [N/m^{3/2}], size [m^{-1/2}], (a, b) [m], Kalker's
     /// coefficients), computed as [`WheelRailTable::row`] computes them (sin δ from the
